@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.25)
+project(platoon_hil VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "C-V2X platoon hardware-in-the-loop emulator")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Every process in one folder: the launcher finds its siblings next to itself.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+
+option(PLATOON_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
+option(PLATOON_BUILD_TESTS "Build the test suite" ON)
+option(PLATOON_BUILD_BENCH "Build the benchmarks" ON)
+
+include(cmake/Warnings.cmake)
+
+find_package(CycloneDDS REQUIRED)
+find_package(Protobuf REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(spdlog REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_subdirectory(idl)
+add_subdirectory(proto)
+add_subdirectory(core)
+add_subdirectory(dds)
+add_subdirectory(channel-emulator)
+add_subdirectory(vehicle-agent)
+add_subdirectory(launcher)
+add_subdirectory(analyzer)
+add_subdirectory(tools)
+
+if(PLATOON_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(PLATOON_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,2 @@
+add_subdirectory(mjls)
+add_subdirectory(platoon)

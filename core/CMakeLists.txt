@@ -1,0 +1,21 @@
+# platoon::core: models, controller, link models, scenario files, run records.
+# No DDS and no processes: everything here is unit-testable in-process.
+add_library(platoon_core STATIC
+  src/rng.cpp
+  src/topology.cpp
+  src/vehicle.cpp
+  src/leader_profile.cpp
+  src/controller.cpp
+  src/markov.cpp
+  src/ipg_profile.cpp
+  src/link_model.cpp
+  src/scenario.cpp
+  src/records.cpp
+  src/vehicle_logic.cpp
+  src/channel_world.cpp)
+target_include_directories(platoon_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+target_link_libraries(platoon_core
+  PUBLIC Eigen3::Eigen platoon::proto
+  PRIVATE platoon::warnings fmt::fmt)
+set_target_properties(platoon_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+add_library(platoon::core ALIAS platoon_core)

@@ -1,0 +1,129 @@
+#pragma once
+// Per directed link erasure processes (DESIGN.md s4). The channel emulator
+// owns one LinkModel per comm link and calls step() exactly once per step, in
+// step order, with the link's current true distance.
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <variant>
+#include <vector>
+
+#include "platoon/core/ipg_profile.hpp"
+#include "platoon/core/rng.hpp"
+#include "platoon/core/topology.hpp"
+
+namespace platoon::core {
+
+enum class LossReason {
+  None,          // delivered
+  IpgGap,        // erased inside an IPG gap
+  Iid,           // i.i.d. loss
+  GeGood,        // Gilbert-Elliott loss in the good state
+  GeBad,         // Gilbert-Elliott loss in the bad state
+  Trace,         // erased by the replayed trace
+  NotScheduled,  // no transmission this slot (congestion control)
+  DeadlineMiss,  // unmodeled: BSM late at the realtime tick
+  DdsGap,        // unmodeled: a sequence number never arrived
+};
+const char* to_string(LossReason reason);
+
+struct LinkDecision {
+  bool delivered;
+  LossReason reason;         // None when delivered
+  std::uint8_t ipg_state;    // IPG model: current gap state g (1..10); else 0
+};
+
+class LinkModel {
+public:
+  virtual ~LinkModel() = default;
+  virtual LinkDecision step(std::uint32_t step, double distance_m) = 0;
+};
+
+// ---- model parameters (validated by the config loader) ----
+struct IdealModel {};
+struct IidModel {
+  double loss_probability;
+};
+struct GilbertElliottModel {
+  double p_good_to_bad;
+  double p_bad_to_good;
+  double loss_in_good;
+  double loss_in_bad;
+};
+struct IpgMarkovModel {
+  IpgProfile profile;
+};
+struct TraceReplayModel {
+  std::string file;
+  bool loop = false;
+  // Per directed link, outcome (true = delivered) indexed by step.
+  std::map<LinkId, std::vector<bool>> outcomes;
+};
+using ChannelModel =
+    std::variant<IdealModel, IidModel, GilbertElliottModel, IpgMarkovModel, TraceReplayModel>;
+
+const char* model_name(const ChannelModel& model);
+
+// IPG Markov link: after a delivery with gap g the next gap g' is drawn from
+// row g; the g'-1 BSMs in between are erased and the one g' steps later is
+// delivered. Before the first delivery a virtual previous gap is drawn from
+// the stationary law, so the first gap is stationary-distributed as well.
+// The TPM is the one nearest the link's distance at the moment a gap is drawn.
+class IpgMarkovLink final : public LinkModel {
+public:
+  IpgMarkovLink(const IpgProfile& profile, RandomStream rng);
+  LinkDecision step(std::uint32_t step, double distance_m) override;
+
+private:
+  const IpgProfile* profile_;
+  RandomStream rng_;
+  int previous_gap_ = 0;   // g of the last delivery (0: not started)
+  int current_gap_ = 0;    // g being waited out
+  int steps_into_gap_ = 0;
+};
+
+class IidLink final : public LinkModel {
+public:
+  IidLink(IidModel model, RandomStream rng);
+  LinkDecision step(std::uint32_t step, double distance_m) override;
+
+private:
+  IidModel model_;
+  RandomStream rng_;
+};
+
+// Starts in its stationary state; transitions before each step's loss draw.
+class GilbertElliottLink final : public LinkModel {
+public:
+  GilbertElliottLink(GilbertElliottModel model, RandomStream rng);
+  LinkDecision step(std::uint32_t step, double distance_m) override;
+  bool in_bad_state() const { return bad_; }
+
+private:
+  GilbertElliottModel model_;
+  RandomStream rng_;
+  bool bad_;
+};
+
+class IdealLink final : public LinkModel {
+public:
+  LinkDecision step(std::uint32_t step, double distance_m) override;
+};
+
+class TraceReplayLink final : public LinkModel {
+public:
+  TraceReplayLink(const std::vector<bool>& outcomes, bool loop);
+  // Steps beyond a non-looping trace are erased with reason Trace.
+  LinkDecision step(std::uint32_t step, double distance_m) override;
+
+private:
+  const std::vector<bool>* outcomes_;
+  bool loop_;
+};
+
+// One model per link; the seeded stream is RandomStream::for_link(seed, ...).
+// The returned object may refer to `model`, which must outlive it.
+std::unique_ptr<LinkModel> make_link_model(const ChannelModel& model, LinkId link,
+                                           std::uint64_t seed);
+
+}  // namespace platoon::core

@@ -1,0 +1,57 @@
+#pragma once
+// Rows of the run files the launcher writes (states.csv, links.csv) and the
+// Section V metrics of the paper computed from them.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "platoon/core/link_model.hpp"
+
+namespace platoon::core {
+
+enum class LinkOutcome { Delivered, Erased, Unmodeled };
+const char* to_string(LinkOutcome outcome);
+
+struct StateRow {
+  std::uint32_t step;
+  unsigned vehicle;
+  double x_m, v_mps, a_mps2, u_mps2;
+};
+
+struct LinkRow {
+  std::uint32_t step;
+  unsigned sender, receiver;
+  std::uint32_t seq;
+  LinkOutcome outcome;
+  LossReason reason;
+  std::uint8_t ipg_state;
+  double distance_m;
+};
+
+// Header + rows, sorted by (step, vehicle) / (step, receiver, sender) so that
+// the same run always gives the same bytes. Numbers with 6 decimals.
+// The header and format_* functions return one line without its '\n'.
+std::string states_csv_header();
+std::string format_state_row(const StateRow& row);
+std::string links_csv_header();
+std::string format_link_row(const LinkRow& row);
+void write_states_csv(const std::filesystem::path& file, std::vector<StateRow> rows);
+void write_links_csv(const std::filesystem::path& file, std::vector<LinkRow> rows);
+
+// Readers; throw ConfigError naming file, line and column on bad input.
+std::vector<StateRow> read_states_csv(const std::filesystem::path& file);
+std::vector<LinkRow> read_links_csv(const std::filesystem::path& file);
+
+// Paper Section V metrics, averaged over all steps (followers for spacing).
+struct PlatoonMetrics {
+  double mean_abs_spacing_error_m = 0.0;  // |x_{i-1} - x_i - r| over followers
+  double mean_speed_diff_mps = 0.0;       // max_i v - min_i v per step
+  double mean_accel_diff_mps2 = 0.0;      // max_i a - min_i a per step
+  double max_abs_spacing_error_m = 0.0;
+};
+// `rows` must hold every vehicle at every step it covers.
+PlatoonMetrics compute_metrics(const std::vector<StateRow>& rows, unsigned vehicles,
+                               double desired_gap_m);
+
+}  // namespace platoon::core

@@ -1,0 +1,177 @@
+#include "platoon/core/link_model.hpp"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+#include <type_traits>
+#include <utility>
+
+#include "platoon/core/markov.hpp"
+
+namespace platoon::core {
+namespace {
+
+// Index drawn from row `row` (0-based) of `tpm`; returns the gap state 1..n.
+int draw_from_row(RandomStream& rng, const Eigen::MatrixXd& tpm, int row) {
+  std::vector<double> weights(static_cast<std::size_t>(tpm.cols()));
+  for (Eigen::Index c = 0; c < tpm.cols(); ++c) weights[static_cast<std::size_t>(c)] = tpm(row, c);
+  return static_cast<int>(rng.discrete(weights)) + 1;
+}
+
+int draw_from_law(RandomStream& rng, const Eigen::VectorXd& law) {
+  return static_cast<int>(rng.discrete(
+             std::span<const double>(law.data(), static_cast<std::size_t>(law.size())))) +
+         1;
+}
+
+}  // namespace
+
+const char* to_string(LossReason reason) {
+  switch (reason) {
+    case LossReason::None:
+      return "none";
+    case LossReason::IpgGap:
+      return "ipg_gap";
+    case LossReason::Iid:
+      return "iid";
+    case LossReason::GeGood:
+      return "ge_good";
+    case LossReason::GeBad:
+      return "ge_bad";
+    case LossReason::Trace:
+      return "trace";
+    case LossReason::NotScheduled:
+      return "not_scheduled";
+    case LossReason::DeadlineMiss:
+      return "deadline_miss";
+    case LossReason::DdsGap:
+      return "dds_gap";
+  }
+  return "?";
+}
+
+const char* model_name(const ChannelModel& model) {
+  return std::visit(
+      [](const auto& m) -> const char* {
+        using M = std::decay_t<decltype(m)>;
+        if constexpr (std::is_same_v<M, IdealModel>)
+          return "ideal";
+        else if constexpr (std::is_same_v<M, IidModel>)
+          return "iid";
+        else if constexpr (std::is_same_v<M, GilbertElliottModel>)
+          return "gilbert_elliott";
+        else if constexpr (std::is_same_v<M, IpgMarkovModel>)
+          return "ipg_markov";
+        else
+          return "trace_replay";
+      },
+      model);
+}
+
+// ---------------------------------------------------------------- IPG --
+
+IpgMarkovLink::IpgMarkovLink(const IpgProfile& profile, RandomStream rng)
+    : profile_(&profile), rng_(rng) {
+  if (profile.tables.empty()) throw std::invalid_argument("IpgMarkovLink: profile has no tables");
+}
+
+LinkDecision IpgMarkovLink::step(std::uint32_t /*step*/, double distance_m) {
+  if (previous_gap_ == 0) {
+    // Virtual previous gap from the stationary law, so that the first gap
+    // drawn from its row is stationary-distributed as well.
+    const IpgTable& table = profile_->nearest(distance_m);
+    previous_gap_ = table.stationary.size() == table.tpm.rows()
+                        ? draw_from_law(rng_, table.stationary)
+                        : draw_from_law(rng_, stationary_distribution(table.tpm));
+    current_gap_ = draw_from_row(rng_, table.tpm, previous_gap_ - 1);
+    steps_into_gap_ = 0;
+  }
+  ++steps_into_gap_;
+  const auto state = static_cast<std::uint8_t>(current_gap_);
+  if (steps_into_gap_ == current_gap_) {
+    previous_gap_ = current_gap_;
+    current_gap_ = draw_from_row(rng_, profile_->nearest(distance_m).tpm, previous_gap_ - 1);
+    steps_into_gap_ = 0;
+    return {true, LossReason::None, state};
+  }
+  return {false, LossReason::IpgGap, state};
+}
+
+// ---------------------------------------------------------------- i.i.d. --
+
+IidLink::IidLink(IidModel model, RandomStream rng) : model_(model), rng_(rng) {}
+
+LinkDecision IidLink::step(std::uint32_t /*step*/, double /*distance_m*/) {
+  if (rng_.bernoulli(model_.loss_probability)) return {false, LossReason::Iid, 0};
+  return {true, LossReason::None, 0};
+}
+
+// ---------------------------------------------------------------- GE --
+
+GilbertElliottLink::GilbertElliottLink(GilbertElliottModel model, RandomStream rng)
+    : model_(model), rng_(rng), bad_(false) {
+  const double total = model_.p_good_to_bad + model_.p_bad_to_good;
+  if (total > 0.0) bad_ = rng_.bernoulli(model_.p_good_to_bad / total);
+}
+
+LinkDecision GilbertElliottLink::step(std::uint32_t /*step*/, double /*distance_m*/) {
+  if (bad_) {
+    if (rng_.bernoulli(model_.p_bad_to_good)) bad_ = false;
+  } else {
+    if (rng_.bernoulli(model_.p_good_to_bad)) bad_ = true;
+  }
+  const double loss = bad_ ? model_.loss_in_bad : model_.loss_in_good;
+  if (rng_.bernoulli(loss)) return {false, bad_ ? LossReason::GeBad : LossReason::GeGood, 0};
+  return {true, LossReason::None, 0};
+}
+
+// ---------------------------------------------------------------- ideal --
+
+LinkDecision IdealLink::step(std::uint32_t /*step*/, double /*distance_m*/) {
+  return {true, LossReason::None, 0};
+}
+
+// ---------------------------------------------------------------- trace --
+
+TraceReplayLink::TraceReplayLink(const std::vector<bool>& outcomes, bool loop)
+    : outcomes_(&outcomes), loop_(loop) {}
+
+LinkDecision TraceReplayLink::step(std::uint32_t step, double /*distance_m*/) {
+  const std::vector<bool>& o = *outcomes_;
+  std::size_t index = step;
+  if (index >= o.size()) {
+    if (!loop_ || o.empty()) return {false, LossReason::Trace, 0};
+    index %= o.size();
+  }
+  if (o[index]) return {true, LossReason::None, 0};
+  return {false, LossReason::Trace, 0};
+}
+
+// ---------------------------------------------------------------- factory --
+
+std::unique_ptr<LinkModel> make_link_model(const ChannelModel& model, LinkId link,
+                                           std::uint64_t seed) {
+  RandomStream rng = RandomStream::for_link(seed, link.sender, link.receiver);
+  return std::visit(
+      [&](const auto& m) -> std::unique_ptr<LinkModel> {
+        using M = std::decay_t<decltype(m)>;
+        if constexpr (std::is_same_v<M, IdealModel>) {
+          return std::make_unique<IdealLink>();
+        } else if constexpr (std::is_same_v<M, IidModel>) {
+          return std::make_unique<IidLink>(m, rng);
+        } else if constexpr (std::is_same_v<M, GilbertElliottModel>) {
+          return std::make_unique<GilbertElliottLink>(m, rng);
+        } else if constexpr (std::is_same_v<M, IpgMarkovModel>) {
+          return std::make_unique<IpgMarkovLink>(m.profile, rng);
+        } else {
+          const auto it = m.outcomes.find(link);
+          if (it == m.outcomes.end())
+            throw std::invalid_argument(fmt::format("trace replay: link {}->{} not in trace {}",
+                                                    link.sender, link.receiver, m.file));
+          return std::make_unique<TraceReplayLink>(it->second, m.loop);
+        }
+      },
+      model);
+}
+
+}  // namespace platoon::core

@@ -1,0 +1,268 @@
+#include "platoon/core/records.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string_view>
+#include <tuple>
+
+#include "platoon/core/scenario.hpp"
+
+namespace platoon::core {
+namespace {
+
+constexpr const char* kStatesHeader = "step,vehicle,x,v,a,u";
+constexpr const char* kLinksHeader = "step,sender,receiver,seq,outcome,reason,ipg_state,distance_m";
+constexpr std::string_view kStateColumns[] = {"step", "vehicle", "x", "v", "a", "u"};
+constexpr std::string_view kLinkColumns[] = {"step",    "sender", "receiver",  "seq",
+                                             "outcome", "reason", "ipg_state", "distance_m"};
+
+constexpr LinkOutcome kOutcomes[] = {LinkOutcome::Delivered, LinkOutcome::Erased,
+                                     LinkOutcome::Unmodeled};
+constexpr LossReason kReasons[] = {
+    LossReason::None,         LossReason::IpgGap,       LossReason::Iid,
+    LossReason::GeGood,       LossReason::GeBad,        LossReason::Trace,
+    LossReason::NotScheduled, LossReason::DeadlineMiss, LossReason::DdsGap};
+
+void write_file(const std::filesystem::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  if (!out) throw ConfigError(file.string(), "", "cannot open for writing");
+  out << text;
+  out.flush();
+  if (!out) throw ConfigError(file.string(), "", "write failed");
+}
+
+// The lines of a CSV file (without line terminators; a final newline does not
+// make an extra empty line).
+std::vector<std::string> read_lines(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ConfigError(file.string(), "", "cannot open");
+  std::vector<std::string> lines;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+std::vector<std::string_view> split(std::string_view line) {
+  std::vector<std::string_view> fields;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t comma = line.find(',', start);
+    if (comma == std::string_view::npos) {
+      fields.push_back(line.substr(start));
+      return fields;
+    }
+    fields.push_back(line.substr(start, comma - start));
+    start = comma + 1;
+  }
+}
+
+// Parser of one data line that names the file, line and column on errors.
+class LineParser {
+ public:
+  LineParser(const std::filesystem::path& file, std::size_t line_number,
+             std::span<const std::string_view> columns, std::string_view line)
+      : file_(file), line_(line_number), columns_(columns), fields_(split(line)) {
+    if (fields_.size() != columns_.size())
+      throw ConfigError(file_.string(), fmt::format("line {}", line_),
+                        fmt::format("has {} fields, expected {}", fields_.size(), columns_.size()));
+  }
+
+  template <typename T>
+  T unsigned_field(std::size_t column, T max = std::numeric_limits<T>::max()) const {
+    const std::string_view text = fields_[column];
+    unsigned long long value = 0;
+    const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (text.empty() || ec != std::errc() || ptr != text.data() + text.size())
+      fail(column, fmt::format("'{}' is not a non-negative integer", text));
+    if (value > static_cast<unsigned long long>(max))
+      fail(column,
+           fmt::format("{} is out of range (max {})", value, static_cast<unsigned long long>(max)));
+    return static_cast<T>(value);
+  }
+
+  double double_field(std::size_t column) const {
+    const std::string_view text = fields_[column];
+    double value = 0.0;
+    const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (text.empty() || ec != std::errc() || ptr != text.data() + text.size())
+      fail(column, fmt::format("'{}' is not a number", text));
+    if (!std::isfinite(value)) fail(column, fmt::format("'{}' is not finite", text));
+    return value;
+  }
+
+  template <typename E, std::size_t N>
+  E enum_field(std::size_t column, const E (&values)[N]) const {
+    const std::string_view text = fields_[column];
+    for (const E v : values)
+      if (text == to_string(v)) return v;
+    fail(column, fmt::format("unknown value '{}'", text));
+  }
+
+  [[noreturn]] void fail(std::size_t column, std::string reason) const {
+    throw ConfigError(file_.string(), fmt::format("line {} column {}", line_, columns_[column]),
+                      std::move(reason));
+  }
+
+ private:
+  const std::filesystem::path& file_;
+  std::size_t line_;
+  std::span<const std::string_view> columns_;
+  std::vector<std::string_view> fields_;
+};
+
+template <typename Row, typename Parse>
+std::vector<Row> read_csv(const std::filesystem::path& file, const char* header, Parse parse) {
+  const std::vector<std::string> lines = read_lines(file);
+  if (lines.empty()) throw ConfigError(file.string(), "line 1", "empty file, expected header");
+  if (lines[0] != header)
+    throw ConfigError(file.string(), "line 1",
+                      fmt::format("header is '{}', expected '{}'", lines[0], header));
+  std::vector<Row> rows;
+  rows.reserve(lines.size() - 1);
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    if (lines[i].empty())
+      throw ConfigError(file.string(), fmt::format("line {}", i + 1), "empty line");
+    rows.push_back(parse(i + 1, lines[i]));
+  }
+  return rows;
+}
+
+}  // namespace
+
+const char* to_string(LinkOutcome outcome) {
+  switch (outcome) {
+    case LinkOutcome::Delivered:
+      return "delivered";
+    case LinkOutcome::Erased:
+      return "erased";
+    case LinkOutcome::Unmodeled:
+      return "unmodeled";
+  }
+  return "?";
+}
+
+std::string states_csv_header() {
+  return kStatesHeader;
+}
+std::string links_csv_header() {
+  return kLinksHeader;
+}
+
+std::string format_state_row(const StateRow& row) {
+  return fmt::format("{},{},{:.6f},{:.6f},{:.6f},{:.6f}", row.step, row.vehicle, row.x_m, row.v_mps,
+                     row.a_mps2, row.u_mps2);
+}
+
+std::string format_link_row(const LinkRow& row) {
+  return fmt::format("{},{},{},{},{},{},{},{:.6f}", row.step, row.sender, row.receiver, row.seq,
+                     to_string(row.outcome), to_string(row.reason),
+                     static_cast<unsigned>(row.ipg_state), row.distance_m);
+}
+
+void write_states_csv(const std::filesystem::path& file, std::vector<StateRow> rows) {
+  std::stable_sort(rows.begin(), rows.end(), [](const StateRow& a, const StateRow& b) {
+    return std::tie(a.step, a.vehicle) < std::tie(b.step, b.vehicle);
+  });
+  std::string text = states_csv_header() + "\n";
+  for (const StateRow& row : rows) text += format_state_row(row) + "\n";
+  write_file(file, text);
+}
+
+void write_links_csv(const std::filesystem::path& file, std::vector<LinkRow> rows) {
+  std::stable_sort(rows.begin(), rows.end(), [](const LinkRow& a, const LinkRow& b) {
+    return std::tie(a.step, a.receiver, a.sender) < std::tie(b.step, b.receiver, b.sender);
+  });
+  std::string text = links_csv_header() + "\n";
+  for (const LinkRow& row : rows) text += format_link_row(row) + "\n";
+  write_file(file, text);
+}
+
+std::vector<StateRow> read_states_csv(const std::filesystem::path& file) {
+  return read_csv<StateRow>(file, kStatesHeader, [&](std::size_t n, const std::string& line) {
+    const LineParser p(file, n, kStateColumns, line);
+    StateRow row{};
+    row.step = p.unsigned_field<std::uint32_t>(0);
+    row.vehicle = p.unsigned_field<unsigned>(1);
+    row.x_m = p.double_field(2);
+    row.v_mps = p.double_field(3);
+    row.a_mps2 = p.double_field(4);
+    row.u_mps2 = p.double_field(5);
+    return row;
+  });
+}
+
+std::vector<LinkRow> read_links_csv(const std::filesystem::path& file) {
+  return read_csv<LinkRow>(file, kLinksHeader, [&](std::size_t n, const std::string& line) {
+    const LineParser p(file, n, kLinkColumns, line);
+    LinkRow row{};
+    row.step = p.unsigned_field<std::uint32_t>(0);
+    row.sender = p.unsigned_field<unsigned>(1);
+    row.receiver = p.unsigned_field<unsigned>(2);
+    row.seq = p.unsigned_field<std::uint32_t>(3);
+    row.outcome = p.enum_field(4, kOutcomes);
+    row.reason = p.enum_field(5, kReasons);
+    row.ipg_state = p.unsigned_field<std::uint8_t>(6);
+    row.distance_m = p.double_field(7);
+    return row;
+  });
+}
+
+PlatoonMetrics compute_metrics(const std::vector<StateRow>& rows, unsigned vehicles,
+                               double desired_gap_m) {
+  if (vehicles == 0) throw std::invalid_argument("compute_metrics: no vehicles");
+  std::map<std::uint32_t, std::vector<std::optional<StateRow>>> by_step;
+  for (const StateRow& row : rows) {
+    if (row.vehicle >= vehicles)
+      throw std::invalid_argument(fmt::format("compute_metrics: vehicle {} at step {} >= {}",
+                                              row.vehicle, row.step, vehicles));
+    auto& slots = by_step[row.step];
+    if (slots.empty()) slots.resize(vehicles);
+    if (slots[row.vehicle])
+      throw std::invalid_argument(
+          fmt::format("compute_metrics: vehicle {} twice at step {}", row.vehicle, row.step));
+    slots[row.vehicle] = row;
+  }
+  PlatoonMetrics m;
+  if (by_step.empty()) return m;
+  double spacing_sum = 0.0, speed_sum = 0.0, accel_sum = 0.0;
+  std::size_t spacing_count = 0;
+  for (const auto& [step, slots] : by_step) {
+    for (unsigned i = 0; i < vehicles; ++i)
+      if (!slots[i])
+        throw std::invalid_argument(
+            fmt::format("compute_metrics: vehicle {} missing at step {}", i, step));
+    double v_min = slots[0]->v_mps, v_max = v_min, a_min = slots[0]->a_mps2, a_max = a_min;
+    for (unsigned i = 1; i < vehicles; ++i) {
+      const double e = std::abs(slots[i - 1]->x_m - slots[i]->x_m - desired_gap_m);
+      spacing_sum += e;
+      ++spacing_count;
+      m.max_abs_spacing_error_m = std::max(m.max_abs_spacing_error_m, e);
+      v_min = std::min(v_min, slots[i]->v_mps);
+      v_max = std::max(v_max, slots[i]->v_mps);
+      a_min = std::min(a_min, slots[i]->a_mps2);
+      a_max = std::max(a_max, slots[i]->a_mps2);
+    }
+    speed_sum += v_max - v_min;
+    accel_sum += a_max - a_min;
+  }
+  const auto steps = static_cast<double>(by_step.size());
+  if (spacing_count > 0)
+    m.mean_abs_spacing_error_m = spacing_sum / static_cast<double>(spacing_count);
+  m.mean_speed_diff_mps = speed_sum / steps;
+  m.mean_accel_diff_mps2 = accel_sum / steps;
+  return m;
+}
+
+}  // namespace platoon::core

@@ -1,0 +1,26 @@
+#pragma once
+// The one mapping between the wire types (idl/platoon.idl) and the core types.
+#include <vector>
+
+#include "platoon.h"
+#include "platoon/core/records.hpp"
+#include "platoon/core/vehicle_logic.hpp"
+
+namespace platoon::dds {
+
+platoon_wire_Bsm to_wire(const core::BsmInfo& bsm, double step_s, unsigned itt_ms = 100);
+core::BsmInfo from_wire(const platoon_wire_Bsm& bsm);
+core::BsmInfo from_wire(const platoon_wire_DeliveredBsm& bsm);
+
+// The returned frame points into `storage`, which must outlive it.
+platoon_wire_RxFrame to_wire(unsigned receiver, const core::RxContent& content, double step_s,
+                             std::vector<platoon_wire_DeliveredBsm>& storage);
+core::RxContent from_wire(const platoon_wire_RxFrame& frame);
+
+platoon_wire_LinkEvent to_wire(const core::LinkRow& row);
+core::LinkRow from_wire(const platoon_wire_LinkEvent& event);
+
+platoon_wire_VehicleState to_wire(const core::StateRow& row);
+core::StateRow from_wire(const platoon_wire_VehicleState& state);
+
+}  // namespace platoon::dds

@@ -1,0 +1,132 @@
+#pragma once
+// Typed topics, writers and readers over the generated C descriptors.
+// TopicTraits<T> (in wire.hpp) maps each IDL struct to its descriptor.
+#include <dds/dds.h>
+
+#include <array>
+#include <chrono>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "platoon/dds/entity.hpp"
+#include "platoon/dds/error.hpp"
+#include "platoon/dds/participant.hpp"
+#include "platoon/dds/qos.hpp"
+
+namespace platoon::dds {
+
+template <class T>
+struct TopicTraits;  // specialised per wire type: descriptor()
+
+template <class T>
+class Topic {
+ public:
+  Topic(const Participant& participant, std::string_view name)
+      : entity_(check(dds_create_topic(participant.get(), &TopicTraits<T>::descriptor(),
+                                       std::string(name).c_str(), nullptr, nullptr),
+                      "dds_create_topic " + std::string(name))),
+        name_(name) {}
+  dds_entity_t get() const { return entity_.get(); }
+  const std::string& name() const { return name_; }
+
+ private:
+  Entity entity_;
+  std::string name_;
+};
+
+template <class T>
+class Writer {
+ public:
+  Writer(const Participant& participant, const Topic<T>& topic, const Qos& qos)
+      : entity_(check(dds_create_writer(participant.get(), topic.get(), qos.get(), nullptr),
+                      "dds_create_writer " + topic.name())) {}
+
+  // Hot path: error value, no exception.
+  dds_return_t write(const T& sample) { return dds_write(entity_.get(), &sample); }
+
+  // Number of readers currently matched.
+  uint32_t matched() const {
+    dds_publication_matched_status_t status{};
+    check(dds_get_publication_matched_status(entity_.get(), &status),
+          "dds_get_publication_matched_status");
+    return status.current_count;
+  }
+  // Waits until every matched reader has acknowledged every sample written.
+  dds_return_t wait_for_acks(dds_duration_t timeout) {
+    return dds_wait_for_acks(entity_.get(), timeout);
+  }
+  dds_entity_t get() const { return entity_.get(); }
+
+ private:
+  Entity entity_;
+};
+
+template <class T>
+class Reader {
+ public:
+  Reader(const Participant& participant, const Topic<T>& topic, const Qos& qos)
+      : entity_(check(dds_create_reader(participant.get(), topic.get(), qos.get(), nullptr),
+                      "dds_create_reader " + topic.name())) {}
+
+  // Takes every available sample (loaned, no copy) and calls on_sample(const
+  // T&) for each valid one. Returns the number taken or a negative DDS code.
+  template <class F>
+  dds_return_t take_each(F&& on_sample) {
+    constexpr int32_t kBatch = 64;
+    dds_return_t total = 0;
+    for (;;) {
+      std::array<void*, kBatch> samples{};
+      std::array<dds_sample_info_t, kBatch> infos{};
+      const dds_return_t n = dds_take(entity_.get(), samples.data(), infos.data(), kBatch, kBatch);
+      if (n < 0) return n;
+      for (int32_t i = 0; i < n; ++i) {
+        if (infos[static_cast<std::size_t>(i)].valid_data) {
+          on_sample(*static_cast<const T*>(samples[static_cast<std::size_t>(i)]));
+        }
+      }
+      if (n > 0) dds_return_loan(entity_.get(), samples.data(), n);
+      total += n;
+      if (n < kBatch) return total;
+    }
+  }
+
+  // Number of writers currently matched.
+  uint32_t matched() const {
+    dds_subscription_matched_status_t status{};
+    check(dds_get_subscription_matched_status(entity_.get(), &status),
+          "dds_get_subscription_matched_status");
+    return status.current_count;
+  }
+  dds_entity_t get() const { return entity_.get(); }
+
+ private:
+  Entity entity_;
+};
+
+// A waitset with one read condition per attached reader and a trigger that
+// another thread (or a signal handler's flag poller) can use to wake it.
+class WaitSet {
+ public:
+  explicit WaitSet(const Participant& participant);
+
+  template <class T>
+  void attach(const Reader<T>& reader) {
+    attach_reader(reader.get());
+  }
+  // Blocks until data is available on an attached reader, the trigger is set,
+  // or the timeout passes. Returns the number of triggered conditions (0 on
+  // timeout) or a negative DDS code.
+  dds_return_t wait(std::chrono::nanoseconds timeout);
+  // Absolute deadline variant (CLOCK_REALTIME ns, as dds_time()).
+  dds_return_t wait_until(dds_time_t deadline);
+  void trigger();
+
+ private:
+  void attach_reader(dds_entity_t reader);
+  Entity waitset_;
+  std::vector<Entity> conditions_;
+};
+
+}  // namespace platoon::dds

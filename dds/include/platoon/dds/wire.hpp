@@ -1,0 +1,48 @@
+#pragma once
+// The project's topics: names, C types from idl/platoon.idl and their QoS.
+#include <string>
+
+#include "platoon.h"
+#include "platoon/dds/typed.hpp"
+
+namespace platoon::dds {
+
+template <>
+struct TopicTraits<platoon_wire_Bsm> {
+  static const dds_topic_descriptor_t& descriptor() { return platoon_wire_Bsm_desc; }
+};
+template <>
+struct TopicTraits<platoon_wire_RxFrame> {
+  static const dds_topic_descriptor_t& descriptor() { return platoon_wire_RxFrame_desc; }
+};
+template <>
+struct TopicTraits<platoon_wire_VehicleState> {
+  static const dds_topic_descriptor_t& descriptor() { return platoon_wire_VehicleState_desc; }
+};
+template <>
+struct TopicTraits<platoon_wire_AccelCommand> {
+  static const dds_topic_descriptor_t& descriptor() { return platoon_wire_AccelCommand_desc; }
+};
+template <>
+struct TopicTraits<platoon_wire_RunStatus> {
+  static const dds_topic_descriptor_t& descriptor() { return platoon_wire_RunStatus_desc; }
+};
+
+template <>
+struct TopicTraits<platoon_wire_LinkEventBatch> {
+  static const dds_topic_descriptor_t& descriptor() { return platoon_wire_LinkEventBatch_desc; }
+};
+
+namespace topic {
+inline constexpr const char* kBsm = "platoon/Bsm";
+// One RxFrame topic per receiver, so an agent is sent only its own frames.
+inline std::string rx_frame_for(unsigned receiver) {
+  return "platoon/RxFrame/" + std::to_string(receiver);
+}
+inline constexpr const char* kVehicleState = "platoon/VehicleState";
+inline constexpr const char* kAccelCommand = "platoon/AccelCommand";
+inline constexpr const char* kLinkEvents = "platoon/LinkEvents";
+inline constexpr const char* kRunStatus = "platoon/RunStatus";
+}  // namespace topic
+
+}  // namespace platoon::dds

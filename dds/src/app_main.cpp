@@ -1,0 +1,47 @@
+#include "platoon/dds/app_main.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "platoon/core/scenario.hpp"
+#include "platoon/dds/participant.hpp"
+#include "platoon/dds/stop_signal.hpp"
+
+namespace platoon::dds {
+
+std::optional<int> parse_cli(CLI::App& cli, int argc, char** argv) {
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = cli.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  return std::nullopt;
+}
+
+int run_guarded(const std::function<int()>& body) {
+  install_stop_signal_handlers();
+  try {
+    return body();
+  } catch (const core::ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}
+
+std::string dds_config(const std::string& file_or_empty) {
+  return file_or_empty.empty() ? loopback_config_xml() : read_config_file(file_or_empty);
+}
+
+void add_dds_options(CLI::App& cli, std::uint32_t& domain_id, std::string& dds_config_file) {
+  cli.add_option("--domain", domain_id, "DDS domain id (0-230)")
+      ->check(CLI::Range(0, 230))
+      ->capture_default_str();
+  cli.add_option("--dds-config", dds_config_file,
+                 "Cyclone DDS XML configuration (default: loopback only, no multicast)")
+      ->check(CLI::ExistingFile);
+}
+
+}  // namespace platoon::dds

@@ -1,0 +1,45 @@
+#pragma once
+// Owner of one child process. The child's stdout/stderr go to a log file, it
+// dies with the parent (PR_SET_PDEATHSIG), and the destructor terminates and
+// reaps it if it still runs: no orphans, whatever path the parent takes.
+#include <sys/types.h>
+
+#include <chrono>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace platoon::launcher {
+
+class ChildProcess {
+ public:
+  // argv[0] is the executable path. Throws std::system_error if fork fails.
+  ChildProcess(std::string name, const std::vector<std::string>& argv,
+               const std::filesystem::path& log_file);
+  ~ChildProcess();
+  ChildProcess(ChildProcess&& other) noexcept;
+  ChildProcess& operator=(ChildProcess&&) = delete;
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  const std::string& name() const { return name_; }
+  pid_t pid() const { return pid_; }
+  const std::filesystem::path& log_file() const { return log_file_; }
+
+  // Non-blocking: the wait status once the child has exited, else nullopt.
+  std::optional<int> poll();
+  // SIGTERM, then SIGKILL after `grace`; reaps. No-op once reaped.
+  void terminate(std::chrono::milliseconds grace = std::chrono::milliseconds(2000));
+
+  // "exited with code 3", "killed by signal 9 (Killed)".
+  static std::string describe(int wait_status);
+
+ private:
+  std::string name_;
+  pid_t pid_ = -1;
+  std::filesystem::path log_file_;
+  std::optional<int> status_;
+};
+
+}  // namespace platoon::launcher

@@ -1,0 +1,29 @@
+#pragma once
+// `platoon run`: the whole platoon on one host. Starts the channel emulator
+// and one vehicle-agent per vehicle as separate processes on a loopback-only
+// DDS configuration and a domain of its own, records every VehicleState and
+// LinkEvent, supervises the children (one that dies fails the run at once,
+// the others are terminated), and writes states.csv, links.csv, summary.json.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+
+#include "platoon/core/scenario.hpp"
+
+namespace platoon::launcher {
+
+struct RunOptions {
+  std::filesystem::path scenario_file;
+  std::filesystem::path out_dir;
+  std::optional<std::uint64_t> seed;
+  std::optional<core::Clock> clock;
+  std::optional<std::uint32_t> domain_id;  // default: derived from the pid
+  std::filesystem::path bin_dir;           // where channel-emulator and vehicle-agent are
+  bool progress = true;                    // progress line on stderr
+  unsigned stall_timeout_s = 60;           // no sample for this long fails the run
+};
+
+// 0 on success, 1 when the run failed (message already printed), 128+signal.
+int run_platoon(const RunOptions& options);
+
+}  // namespace platoon::launcher

@@ -1,0 +1,25 @@
+#pragma once
+// summary.json of a run: accounting from the link rows, metrics from the
+// state rows (paper Section V), and how fast it ran.
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "platoon/core/records.hpp"
+#include "platoon/core/scenario.hpp"
+
+namespace platoon::launcher {
+
+struct LinkAccounting {
+  std::uint64_t tx = 0, delivered = 0, erased = 0, unmodeled = 0;
+};
+LinkAccounting account(const std::vector<core::LinkRow>& links);
+
+nlohmann::ordered_json make_summary(const core::Scenario& scenario,
+                                    const std::vector<core::StateRow>& states,
+                                    const std::vector<core::LinkRow>& links, double wall_seconds);
+
+// The short human summary printed at the end of a run.
+std::string human_summary(const nlohmann::ordered_json& summary);
+
+}  // namespace platoon::launcher

@@ -1,0 +1,104 @@
+// platoon: start a whole platoon with one command, or check a scenario.
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "platoon/core/channel_world.hpp"
+#include "platoon/dds/app_main.hpp"
+#include "platoon/launcher/run_platoon.hpp"
+#include "platoon/launcher/summary.hpp"
+
+namespace {
+
+std::filesystem::path own_directory() {
+  return std::filesystem::canonical("/proc/self/exe").parent_path();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace platoon;
+  CLI::App cli{
+      "platoon: a C-V2X platoon of real processes over Cyclone DDS through the channel "
+      "emulator.\n\n"
+      "Examples:\n"
+      "  platoon run scenarios/worst.textproto --out out/worst\n"
+      "  platoon run scenarios/best.textproto --out out/best --seed 7 --clock realtime\n"
+      "  platoon validate scenarios/*.textproto\n"
+      "  platoon simulate scenarios/worst.textproto --out out/ref   # in-process reference\n",
+      "platoon"};
+  cli.set_version_flag("--version", PLATOON_VERSION);
+  cli.require_subcommand(1);
+
+  launcher::RunOptions run;
+  std::string clock;
+  std::uint64_t seed = 0;
+  std::uint32_t domain = 0;
+  bool no_progress = false;
+  CLI::App* run_cmd = cli.add_subcommand(
+      "run",
+      "start the emulator and one agent per vehicle, record, write DIR/{states.csv, "
+      "links.csv, summary.json}");
+  run_cmd->add_option("scenario", run.scenario_file, "scenario file (.textproto)")->required();
+  run_cmd->add_option("--out", run.out_dir, "output directory")->required();
+  auto* seed_opt = run_cmd->add_option("--seed", seed, "override the scenario's seed");
+  run_cmd->add_option("--clock", clock, "override the scenario's clock")
+      ->check(CLI::IsMember({"lockstep", "realtime"}));
+  auto* domain_opt = run_cmd->add_option("--domain", domain, "DDS domain id (default: from pid)")
+                         ->check(CLI::Range(0, 230));
+  run_cmd->add_flag("--no-progress", no_progress, "no progress line");
+  run_cmd
+      ->add_option("--stall-timeout", run.stall_timeout_s,
+                   "fail when nothing is recorded for this many seconds")
+      ->capture_default_str();
+
+  std::vector<std::string> to_validate;
+  CLI::App* validate_cmd =
+      cli.add_subcommand("validate", "load and check scenario files; exit 2 on the first error");
+  validate_cmd->add_option("scenarios", to_validate, "scenario files")->required();
+
+  std::string simulate_scenario, simulate_out;
+  CLI::App* simulate_cmd =
+      cli.add_subcommand("simulate",
+                         "run the same vehicle and channel logic in this one process (no DDS): the "
+                         "reference a DDS run must match byte for byte");
+  simulate_cmd->add_option("scenario", simulate_scenario, "scenario file")->required();
+  simulate_cmd->add_option("--out", simulate_out, "output directory")->required();
+
+  if (auto rc = dds::parse_cli(cli, argc, argv)) return *rc;
+
+  return dds::run_guarded([&]() -> int {
+    if (*run_cmd) {
+      if (*seed_opt) run.seed = seed;
+      if (*domain_opt) run.domain_id = domain;
+      if (!clock.empty())
+        run.clock = clock == "realtime" ? core::Clock::Realtime : core::Clock::Lockstep;
+      run.progress = !no_progress;
+      run.bin_dir = own_directory();
+      return launcher::run_platoon(run);
+    }
+    if (*validate_cmd) {
+      for (const std::string& file : to_validate) {
+        const core::Scenario s = core::load_scenario(file);
+        std::cout << fmt::format("{}: ok ({}, {} vehicles, {} steps, channel {})\n", file, s.name,
+                                 s.vehicles, s.steps(), core::model_name(s.channel));
+      }
+      return 0;
+    }
+    const core::Scenario scenario = core::load_scenario(simulate_scenario);
+    const auto start = std::chrono::steady_clock::now();
+    core::RunRecord record = core::simulate_in_process(scenario);
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const std::filesystem::path out(simulate_out);
+    std::filesystem::create_directories(out);
+    const auto summary = launcher::make_summary(scenario, record.states, record.links, wall);
+    core::write_states_csv(out / "states.csv", std::move(record.states));
+    core::write_links_csv(out / "links.csv", std::move(record.links));
+    std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
+    std::cout << launcher::human_summary(summary) << "\n";
+    return 0;
+  });
+}

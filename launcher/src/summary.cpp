@@ -1,0 +1,74 @@
+#include "platoon/launcher/summary.hpp"
+
+#include <fmt/format.h>
+
+namespace platoon::launcher {
+
+LinkAccounting account(const std::vector<core::LinkRow>& links) {
+  LinkAccounting a;
+  for (const core::LinkRow& row : links) {
+    ++a.tx;
+    switch (row.outcome) {
+      case core::LinkOutcome::Delivered:
+        ++a.delivered;
+        break;
+      case core::LinkOutcome::Erased:
+        ++a.erased;
+        break;
+      case core::LinkOutcome::Unmodeled:
+        ++a.unmodeled;
+        break;
+    }
+  }
+  return a;
+}
+
+nlohmann::ordered_json make_summary(const core::Scenario& scenario,
+                                    const std::vector<core::StateRow>& states,
+                                    const std::vector<core::LinkRow>& links, double wall_seconds) {
+  const LinkAccounting a = account(links);
+  const core::PlatoonMetrics m =
+      core::compute_metrics(states, scenario.vehicles, scenario.desired_gap_m);
+  const double sim_seconds = static_cast<double>(scenario.steps()) * scenario.step_s;
+  nlohmann::ordered_json j;
+  j["scenario"] = scenario.name;
+  j["channel"] = core::model_name(scenario.channel);
+  j["clock"] = core::to_string(scenario.clock);
+  j["seed"] = scenario.seed;
+  j["vehicles"] = scenario.vehicles;
+  j["comm_links"] = scenario.links().size();
+  j["steps"] = scenario.steps();
+  j["sim_seconds"] = sim_seconds;
+  j["wall_seconds"] = wall_seconds;
+  j["real_time_factor"] = wall_seconds > 0 ? sim_seconds / wall_seconds : 0.0;
+  j["wall_ms_per_step"] = 1e3 * wall_seconds / static_cast<double>(scenario.steps());
+  j["tx"] = a.tx;
+  j["delivered"] = a.delivered;
+  j["erased"] = a.erased;
+  j["unmodeled_loss"] = a.unmodeled;
+  j["delivery_ratio"] =
+      a.tx > 0 ? static_cast<double>(a.delivered) / static_cast<double>(a.tx) : 1.0;
+  j["mean_abs_spacing_error_m"] = m.mean_abs_spacing_error_m;
+  j["max_abs_spacing_error_m"] = m.max_abs_spacing_error_m;
+  j["mean_speed_diff_mps"] = m.mean_speed_diff_mps;
+  j["mean_accel_diff_mps2"] = m.mean_accel_diff_mps2;
+  return j;
+}
+
+std::string human_summary(const nlohmann::ordered_json& s) {
+  return fmt::format(
+      "{}: {} vehicles, {} steps ({:.1f} s simulated) in {:.2f} s wall ({:.0f}x real time)\n"
+      "  channel {}: tx {}  delivered {}  erased {}  unmodeled {}  (delivery ratio {:.3f})\n"
+      "  mean |spacing error| {:.3f} m (max {:.3f})  mean speed diff {:.3f} m/s  "
+      "mean accel diff {:.3f} m/s^2",
+      s["scenario"].get<std::string>(), s["vehicles"].get<unsigned>(), s["steps"].get<unsigned>(),
+      s["sim_seconds"].get<double>(), s["wall_seconds"].get<double>(),
+      s["real_time_factor"].get<double>(), s["channel"].get<std::string>(),
+      s["tx"].get<std::uint64_t>(), s["delivered"].get<std::uint64_t>(),
+      s["erased"].get<std::uint64_t>(), s["unmodeled_loss"].get<std::uint64_t>(),
+      s["delivery_ratio"].get<double>(), s["mean_abs_spacing_error_m"].get<double>(),
+      s["max_abs_spacing_error_m"].get<double>(), s["mean_speed_diff_mps"].get<double>(),
+      s["mean_accel_diff_mps2"].get<double>());
+}
+
+}  // namespace platoon::launcher

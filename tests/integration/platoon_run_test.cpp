@@ -1,0 +1,235 @@
+// Integration tests: the launcher, the channel emulator and the vehicle agents
+// as real processes over Cyclone DDS on loopback. Each test has a DDS domain of
+// its own so that ctest can run them in parallel.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <map>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "../support/chi_square.hpp"
+#include "platoon/core/channel_world.hpp"
+#include "platoon/core/records.hpp"
+#include "platoon/core/scenario.hpp"
+#include "platoon/launcher/child_process.hpp"
+#include "process_support.hpp"
+
+namespace platoon::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::filesystem::path scenario(const std::string& name) {
+  return kSourceDir / "scenarios" / (name + ".textproto");
+}
+std::filesystem::path test_data(const std::string& name) {
+  return kSourceDir / "tests" / "integration" / "data" / (name + ".textproto");
+}
+
+CommandResult platoon_run(const std::filesystem::path& scenario_file,
+                          const std::filesystem::path& out, int domain,
+                          std::vector<std::string> extra = {}) {
+  std::vector<std::string> argv = {(kBinDir / "platoon").string(),
+                                   "run",
+                                   scenario_file.string(),
+                                   "--out",
+                                   out.string(),
+                                   "--domain",
+                                   std::to_string(domain),
+                                   "--no-progress"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  std::filesystem::create_directories(out.parent_path());
+  return run_command(argv, 300s, out.string() + ".log");
+}
+
+nlohmann::json summary_of(const std::filesystem::path& out) {
+  return nlohmann::json::parse(read_file(out / "summary.json"));
+}
+
+class PaperScenario : public ::testing::TestWithParam<std::pair<std::string, int>> {};
+
+TEST_P(PaperScenario, RunsToCompletionWithExactAccounting) {
+  const auto& [name, domain] = GetParam();
+  TempDir dir("paper-" + name);
+  const CommandResult r = platoon_run(scenario(name), dir.path() / "out", domain);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+
+  const core::Scenario s = core::load_scenario(scenario(name));
+  const nlohmann::json summary = summary_of(dir.path() / "out");
+  EXPECT_EQ(summary["vehicles"], 5);
+  EXPECT_EQ(summary["steps"], s.steps());
+  EXPECT_EQ(summary["unmodeled_loss"], 0) << "lockstep runs have no unmodeled loss";
+  const std::uint64_t tx = summary["tx"];
+  EXPECT_EQ(tx, s.steps() * 6u) << "6 comm links, one BSM each per step";
+  EXPECT_EQ(tx, summary["delivered"].get<std::uint64_t>() + summary["erased"].get<std::uint64_t>());
+  for (const char* key : {"sim_seconds", "wall_seconds", "mean_abs_spacing_error_m",
+                          "mean_speed_diff_mps", "mean_accel_diff_mps2"}) {
+    EXPECT_TRUE(summary[key].is_number()) << key;
+  }
+  const auto states = core::read_states_csv(dir.path() / "out" / "states.csv");
+  EXPECT_EQ(states.size(), 5u * s.steps());
+  const auto links = core::read_links_csv(dir.path() / "out" / "links.csv");
+  EXPECT_EQ(links.size(), tx);
+  if (name == "ideal") {
+    EXPECT_EQ(summary["erased"], 0);
+  } else {
+    EXPECT_GT(summary["erased"].get<std::uint64_t>(), 0u);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Paper, PaperScenario,
+                         ::testing::Values(std::pair<std::string, int>{"ideal", 101},
+                                           std::pair<std::string, int>{"best", 102},
+                                           std::pair<std::string, int>{"worst", 103}),
+                         [](const auto& param_info) { return param_info.param.first; });
+
+TEST(PlatoonRun, SameSeedGivesByteIdenticalTracesEqualToTheInProcessReference) {
+  TempDir dir("determinism");
+  ASSERT_EQ(platoon_run(scenario("worst"), dir.path() / "a", 104).exit_code, 0);
+  ASSERT_EQ(platoon_run(scenario("worst"), dir.path() / "b", 105).exit_code, 0);
+  const CommandResult ref =
+      run_command({(kBinDir / "platoon").string(), "simulate", scenario("worst").string(), "--out",
+                   (dir.path() / "ref").string()},
+                  120s, dir.path() / "ref.log");
+  ASSERT_EQ(ref.exit_code, 0) << ref.output;
+  for (const char* file : {"states.csv", "links.csv"}) {
+    const std::string a = read_file(dir.path() / "a" / file);
+    ASSERT_FALSE(a.empty()) << file;
+    EXPECT_EQ(a, read_file(dir.path() / "b" / file)) << file << " differs between two runs";
+    EXPECT_EQ(a, read_file(dir.path() / "ref" / file))
+        << file << " differs from the in-process reference";
+  }
+}
+
+TEST(PlatoonRun, AnotherSeedGivesAnotherChannelRealisation) {
+  TempDir dir("seed");
+  ASSERT_EQ(platoon_run(scenario("worst"), dir.path() / "a", 106).exit_code, 0);
+  ASSERT_EQ(platoon_run(scenario("worst"), dir.path() / "b", 107, {"--seed", "2"}).exit_code, 0);
+  EXPECT_NE(read_file(dir.path() / "a" / "links.csv"), read_file(dir.path() / "b" / "links.csv"));
+  EXPECT_EQ(summary_of(dir.path() / "b")["seed"], 2);
+}
+
+// The gaps between deliveries on every link follow the row of the injected
+// TPM that the emulator used: the table nearest the link's distance at the
+// delivery that started the gap.
+TEST(PlatoonRun, EmpiricalTpmFromLinksCsvMatchesTheInjectedOne) {
+  TempDir dir("tpm");
+  const std::filesystem::path file = test_data("long-high-cc");
+  ASSERT_EQ(platoon_run(file, dir.path() / "out", 108).exit_code, 0);
+  const core::Scenario s = core::load_scenario(file);
+  const auto& profile = std::get<core::IpgMarkovModel>(s.channel).profile;
+  auto links = core::read_links_csv(dir.path() / "out" / "links.csv");
+
+  // (table index, g) -> counts of g'
+  std::map<std::pair<std::size_t, int>, std::vector<double>> counts;
+  struct Last {
+    std::int64_t step = -1;
+    int gap = 0;
+    std::size_t table = 0;
+  };
+  std::map<std::pair<unsigned, unsigned>, Last> last;
+  std::size_t transitions = 0;
+  for (const core::LinkRow& row : links) {
+    if (row.outcome != core::LinkOutcome::Delivered) continue;
+    Last& l = last[{row.sender, row.receiver}];
+    if (l.step >= 0) {
+      ASSERT_EQ(static_cast<std::int64_t>(row.step) - l.step, row.ipg_state)
+          << "ipg_state of a delivery must be the gap that just ended";
+      if (l.gap > 0) {
+        auto& c = counts[{l.table, l.gap}];
+        c.resize(core::kIpgStates, 0.0);
+        c[static_cast<std::size_t>(row.ipg_state - 1)] += 1.0;
+        ++transitions;
+      }
+      l.gap = row.ipg_state;
+    }
+    l.step = row.step;
+    const core::IpgTable& table = profile.nearest(row.distance_m);
+    l.table = static_cast<std::size_t>(&table - profile.tables.data());
+  }
+  ASSERT_GT(transitions, 5000u);
+  std::vector<std::vector<double>> observed, expected;
+  for (const auto& [key, c] : counts) {
+    observed.push_back(c);
+    const auto& tpm = profile.tables[key.first].tpm;
+    std::vector<double> p(core::kIpgStates);
+    for (int j = 0; j < core::kIpgStates; ++j)
+      p[static_cast<std::size_t>(j)] = tpm(key.second - 1, j);
+    expected.push_back(p);
+  }
+  const ChiSquare chi = chi_square_rows(observed, expected);
+  EXPECT_GT(chi.dof, 5);
+  EXPECT_GT(chi.p_value, 0.01) << "chi2 " << chi.statistic << " dof " << chi.dof;
+}
+
+TEST(PlatoonRun, WorstCaseDegradesTheMetricsAgainstTheBestCase) {
+  TempDir dir("degrade");
+  ASSERT_EQ(platoon_run(scenario("best"), dir.path() / "best", 109).exit_code, 0);
+  ASSERT_EQ(platoon_run(scenario("worst"), dir.path() / "worst", 110).exit_code, 0);
+  const nlohmann::json best = summary_of(dir.path() / "best");
+  const nlohmann::json worst = summary_of(dir.path() / "worst");
+  EXPECT_LT(best["delivery_ratio"].get<double>(), 1.0);
+  EXPECT_GT(best["delivery_ratio"].get<double>(), worst["delivery_ratio"].get<double>());
+  for (const char* metric :
+       {"mean_abs_spacing_error_m", "mean_speed_diff_mps", "mean_accel_diff_mps2"}) {
+    EXPECT_GT(worst[metric].get<double>(), best[metric].get<double>()) << metric;
+  }
+}
+
+TEST(PlatoonRun, KilledAgentFailsTheRunFastAndLeavesNoProcess) {
+  TempDir dir("kill");
+  const std::string domain = "111";
+  launcher::ChildProcess launcher_process(
+      "platoon",
+      {(kBinDir / "platoon").string(), "run", test_data("long-lockstep").string(), "--out",
+       (dir.path() / "out").string(), "--domain", domain, "--no-progress"},
+      dir.path() / "launcher.log");
+  std::vector<pid_t> victim;
+  for (int i = 0; i < 200 && victim.empty(); ++i) {
+    std::this_thread::sleep_for(50ms);
+    victim = find_processes({"--domain", domain, "--id", "2"});
+  }
+  ASSERT_EQ(victim.size(), 1u) << read_file(dir.path() / "launcher.log");
+  std::this_thread::sleep_for(1s);  // well into the run
+  ASSERT_FALSE(launcher_process.poll()) << "run ended before the kill";
+  ASSERT_EQ(kill(victim[0], SIGKILL), 0);
+  const auto killed_at = std::chrono::steady_clock::now();
+  std::optional<int> status;
+  while (!(status = launcher_process.poll()) &&
+         std::chrono::steady_clock::now() - killed_at < 15s) {
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_TRUE(status) << "launcher did not notice the dead agent";
+  EXPECT_LT(std::chrono::steady_clock::now() - killed_at, 5s);
+  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 1);
+  const std::string log = read_file(dir.path() / "launcher.log");
+  EXPECT_NE(log.find("vehicle-agent 2"), std::string::npos) << log;
+  EXPECT_NE(log.find("killed by signal 9"), std::string::npos) << log;
+  EXPECT_TRUE(find_processes({"--domain", domain}).empty()) << "children left behind";
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "out" / "summary.json"));
+}
+
+TEST(PlatoonRun, MalformedScenarioIsRefusedNamingTheField) {
+  TempDir dir("malformed");
+  const CommandResult r = platoon_run(test_data("bad-kp"), dir.path() / "out", 112);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("bad-kp.textproto"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("controller.kp"), std::string::npos) << r.output;
+  EXPECT_TRUE(find_processes({"--domain", "112"}).empty());
+}
+
+TEST(PlatoonRun, RealtimeClockPacesTheRunAndAccountsForEveryBsm) {
+  TempDir dir("realtime");
+  const CommandResult r = platoon_run(test_data("realtime-short"), dir.path() / "out", 113);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json s = summary_of(dir.path() / "out");
+  EXPECT_EQ(s["clock"], "realtime");
+  EXPECT_GE(s["wall_seconds"].get<double>(), 0.95 * s["sim_seconds"].get<double>());
+  EXPECT_EQ(s["tx"].get<std::uint64_t>(), s["delivered"].get<std::uint64_t>() +
+                                              s["erased"].get<std::uint64_t>() +
+                                              s["unmodeled_loss"].get<std::uint64_t>());
+}
+
+}  // namespace
+}  // namespace platoon::test

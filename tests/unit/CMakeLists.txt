@@ -1,0 +1,5 @@
+add_subdirectory(core)
+add_subdirectory(dds)
+add_subdirectory(analyzer)
+add_subdirectory(tools)
+add_subdirectory(launcher)

@@ -1,0 +1,206 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "platoon/core/records.hpp"
+#include "platoon/core/scenario.hpp"
+
+namespace platoon::core {
+namespace {
+
+namespace fs = std::filesystem;
+
+class Records : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           (std::string("platoon_records_") + info->name() + "_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+  static std::string slurp(const fs::path& p) {
+    std::ifstream in(p);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+  }
+  template <typename F>
+  static ConfigError error_of(F&& f) {
+    try {
+      f();
+    } catch (const ConfigError& e) {
+      return e;
+    }
+    ADD_FAILURE() << "no ConfigError";
+    return ConfigError("", "", "");
+  }
+  fs::path dir_;
+};
+
+bool same(const StateRow& a, const StateRow& b) {
+  return a.step == b.step && a.vehicle == b.vehicle && a.x_m == b.x_m && a.v_mps == b.v_mps &&
+         a.a_mps2 == b.a_mps2 && a.u_mps2 == b.u_mps2;
+}
+bool same(const LinkRow& a, const LinkRow& b) {
+  return a.step == b.step && a.sender == b.sender && a.receiver == b.receiver && a.seq == b.seq &&
+         a.outcome == b.outcome && a.reason == b.reason && a.ipg_state == b.ipg_state &&
+         a.distance_m == b.distance_m;
+}
+
+TEST(RecordsFormat, HeadersAndRows) {
+  EXPECT_EQ(states_csv_header(), "step,vehicle,x,v,a,u");
+  EXPECT_EQ(links_csv_header(), "step,sender,receiver,seq,outcome,reason,ipg_state,distance_m");
+  EXPECT_EQ(format_state_row({12, 3, -75.5, 20.0, -0.125, 1.0 / 3.0}),
+            "12,3,-75.500000,20.000000,-0.125000,0.333333");
+  EXPECT_EQ(format_link_row({7, 0, 2, 7, LinkOutcome::Erased, LossReason::IpgGap, 4, 50.25}),
+            "7,0,2,7,erased,ipg_gap,4,50.250000");
+  EXPECT_EQ(format_link_row({8, 1, 3, 9, LinkOutcome::Unmodeled, LossReason::DeadlineMiss, 0, 1}),
+            "8,1,3,9,unmodeled,deadline_miss,0,1.000000");
+  EXPECT_EQ(std::string(to_string(LinkOutcome::Delivered)), "delivered");
+}
+
+TEST_F(Records, StatesRoundTripSorted) {
+  const std::vector<StateRow> rows = {
+      {1, 1, -24.5, 20.25, 0.5, 0.5},
+      {0, 1, -25.0, 20.0, 0.0, 0.25},
+      {1, 0, 2.0, 20.0, 0.0, 0.0},
+      {0, 0, 0.0, 20.0, 0.0, 0.0},
+  };
+  const fs::path file = dir_ / "states.csv";
+  write_states_csv(file, rows);
+  EXPECT_EQ(slurp(file),
+            "step,vehicle,x,v,a,u\n"
+            "0,0,0.000000,20.000000,0.000000,0.000000\n"
+            "0,1,-25.000000,20.000000,0.000000,0.250000\n"
+            "1,0,2.000000,20.000000,0.000000,0.000000\n"
+            "1,1,-24.500000,20.250000,0.500000,0.500000\n");
+  const std::vector<StateRow> back = read_states_csv(file);
+  ASSERT_EQ(back.size(), 4u);
+  EXPECT_TRUE(same(back[0], rows[3]));
+  EXPECT_TRUE(same(back[1], rows[1]));
+  EXPECT_TRUE(same(back[2], rows[2]));
+  EXPECT_TRUE(same(back[3], rows[0]));
+}
+
+TEST_F(Records, LinksRoundTripSorted) {
+  const std::vector<LinkRow> rows = {
+      {1, 2, 4, 1, LinkOutcome::Delivered, LossReason::None, 1, 50.0},
+      {1, 0, 4, 1, LinkOutcome::Erased, LossReason::GeBad, 0, 100.0},
+      {0, 1, 3, 0, LinkOutcome::Erased, LossReason::Trace, 0, 50.5},
+      {0, 0, 2, 0, LinkOutcome::Unmodeled, LossReason::DdsGap, 0, 50.125},
+      {1, 0, 2, 1, LinkOutcome::Erased, LossReason::NotScheduled, 10, 49.0},
+  };
+  const fs::path file = dir_ / "links.csv";
+  write_links_csv(file, rows);
+  EXPECT_EQ(slurp(file),
+            "step,sender,receiver,seq,outcome,reason,ipg_state,distance_m\n"
+            "0,0,2,0,unmodeled,dds_gap,0,50.125000\n"
+            "0,1,3,0,erased,trace,0,50.500000\n"
+            "1,0,2,1,erased,not_scheduled,10,49.000000\n"
+            "1,0,4,1,erased,ge_bad,0,100.000000\n"
+            "1,2,4,1,delivered,none,1,50.000000\n");
+  const std::vector<LinkRow> back = read_links_csv(file);
+  ASSERT_EQ(back.size(), 5u);
+  EXPECT_TRUE(same(back[0], rows[3]));
+  EXPECT_TRUE(same(back[1], rows[2]));
+  EXPECT_TRUE(same(back[2], rows[4]));
+  EXPECT_TRUE(same(back[3], rows[1]));
+  EXPECT_TRUE(same(back[4], rows[0]));
+}
+
+TEST_F(Records, EmptyFileOnlyHeader) {
+  write_links_csv(dir_ / "l.csv", {});
+  EXPECT_TRUE(read_links_csv(dir_ / "l.csv").empty());
+  // CRLF line endings are accepted.
+  const fs::path crlf = write("crlf.csv", "step,vehicle,x,v,a,u\r\n0,0,1,2,3,4\r\n");
+  ASSERT_EQ(read_states_csv(crlf).size(), 1u);
+  EXPECT_EQ(read_states_csv(crlf)[0].u_mps2, 4.0);
+}
+
+TEST_F(Records, BadHeader) {
+  const fs::path file = write("s.csv", "step,vehicle,x,v,a\n0,0,1,2,3\n");
+  const ConfigError e = error_of([&] { read_states_csv(file); });
+  EXPECT_EQ(e.file(), file.string());
+  EXPECT_EQ(e.field(), "line 1");
+  EXPECT_NE(e.reason().find("expected 'step,vehicle,x,v,a,u'"), std::string::npos) << e.reason();
+  EXPECT_EQ(error_of([&] { read_links_csv(file); }).field(), "line 1");
+  EXPECT_EQ(error_of([&] { read_states_csv(write("empty.csv", "")); }).field(), "line 1");
+}
+
+TEST_F(Records, BadFields) {
+  const std::string h = states_csv_header() + "\n";
+  const auto state_error = [&](const std::string& body) {
+    const fs::path file = write("s.csv", h + body);
+    return error_of([&] { read_states_csv(file); });
+  };
+  EXPECT_EQ(state_error("0,0,1,2,3,4\n0,1,abc,2,3,4\n").field(), "line 3 column x");
+  EXPECT_EQ(state_error("0,0,1,2,3,4\n0,1,abc,2,3,4\n").reason(), "'abc' is not a number");
+  EXPECT_EQ(state_error("-1,0,1,2,3,4\n").field(), "line 2 column step");
+  EXPECT_EQ(state_error("0,x,1,2,3,4\n").field(), "line 2 column vehicle");
+  EXPECT_EQ(state_error("0,0,1,2,3,nan\n").field(), "line 2 column u");
+  EXPECT_EQ(state_error("0,0,1,2,3,4.5e\n").field(), "line 2 column u");
+  EXPECT_EQ(state_error("0,0,1,2,,4\n").field(), "line 2 column a");
+  EXPECT_EQ(state_error("0,0,1,2,3\n").field(), "line 2");
+  EXPECT_EQ(state_error("0,0,1,2,3\n").reason(), "has 5 fields, expected 6");
+  EXPECT_EQ(state_error("0,0,1,2,3,4,5\n").field(), "line 2");
+  EXPECT_EQ(state_error("0,0,1,2,3,4\n\n0,1,1,2,3,4\n").field(), "line 3");
+  EXPECT_EQ(state_error("4294967296,0,1,2,3,4\n").field(), "line 2 column step");
+
+  const std::string lh = links_csv_header() + "\n";
+  const auto link_error = [&](const std::string& body) {
+    const fs::path file = write("l.csv", lh + body);
+    return error_of([&] { read_links_csv(file); });
+  };
+  EXPECT_EQ(link_error("0,0,2,0,maybe,none,0,1.0\n").field(), "line 2 column outcome");
+  EXPECT_EQ(link_error("0,0,2,0,erased,gremlins,0,1.0\n").field(), "line 2 column reason");
+  EXPECT_EQ(link_error("0,0,2,0,erased,iid,256,1.0\n").field(), "line 2 column ipg_state");
+  EXPECT_EQ(link_error("0,0,2,0,erased,iid,3,inf\n").field(), "line 2 column distance_m");
+  EXPECT_EQ(link_error("0,0,-2,0,erased,iid,3,1\n").field(), "line 2 column receiver");
+  EXPECT_EQ(link_error("0,0,2,q,erased,iid,3,1\n").field(), "line 2 column seq");
+
+  const ConfigError missing = error_of([&] { read_links_csv(dir_ / "nope.csv"); });
+  EXPECT_EQ(missing.file(), (dir_ / "nope.csv").string());
+  EXPECT_NE(missing.reason().find("cannot open"), std::string::npos);
+}
+
+TEST(Metrics, HandComputedExample) {
+  // N = 3, r = 10, two steps, given out of order.
+  const std::vector<StateRow> rows = {
+      {1, 2, -1.0, 10.0, 0.5, 0.0}, {0, 0, 20.0, 10.0, 0.0, 0.0}, {0, 2, 0.0, 8.0, -1.0, 0.0},
+      {1, 0, 21.0, 10.0, 0.5, 0.0}, {0, 1, 9.0, 9.0, 1.0, 0.0},   {1, 1, 12.0, 10.0, 0.5, 0.0},
+  };
+  // step 0: spacing |20-9-10| = 1, |9-0-10| = 1; speed 10-8 = 2; accel 1-(-1) = 2
+  // step 1: spacing |21-12-10| = 1, |12+1-10| = 3; speed 0; accel 0
+  const PlatoonMetrics m = compute_metrics(rows, 3, 10.0);
+  EXPECT_DOUBLE_EQ(m.mean_abs_spacing_error_m, 1.5);
+  EXPECT_DOUBLE_EQ(m.max_abs_spacing_error_m, 3.0);
+  EXPECT_DOUBLE_EQ(m.mean_speed_diff_mps, 1.0);
+  EXPECT_DOUBLE_EQ(m.mean_accel_diff_mps2, 1.0);
+}
+
+TEST(Metrics, IncompleteInputRejected) {
+  const std::vector<StateRow> rows = {{0, 0, 0, 0, 0, 0}, {0, 1, 0, 0, 0, 0}, {1, 0, 0, 0, 0, 0}};
+  EXPECT_THROW(compute_metrics(rows, 2, 10.0), std::invalid_argument);  // vehicle 1 at step 1
+  EXPECT_THROW(compute_metrics(rows, 1, 10.0), std::invalid_argument);  // vehicle 1 >= 1
+  const std::vector<StateRow> twice = {{0, 0, 0, 0, 0, 0}, {0, 0, 0, 0, 0, 0}};
+  EXPECT_THROW(compute_metrics(twice, 1, 10.0), std::invalid_argument);
+  const PlatoonMetrics none = compute_metrics({}, 3, 10.0);
+  EXPECT_EQ(none.mean_abs_spacing_error_m, 0.0);
+  EXPECT_EQ(none.mean_speed_diff_mps, 0.0);
+}
+
+}  // namespace
+}  // namespace platoon::core

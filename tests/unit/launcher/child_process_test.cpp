@@ -1,0 +1,72 @@
+// The launcher's child-process owner: exit statuses, log capture, no orphans.
+#include "platoon/launcher/child_process.hpp"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+namespace platoon::launcher {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::optional<int> wait_for(ChildProcess& child, std::chrono::milliseconds limit) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (auto s = child.poll()) return s;
+    std::this_thread::sleep_for(5ms);
+  }
+  return std::nullopt;
+}
+
+TEST(ChildProcess, CapturesOutputAndExitCode) {
+  const auto log = std::filesystem::temp_directory_path() / "child-exit.log";
+  ChildProcess child("sh", {"/bin/sh", "-c", "echo hello; echo oops >&2; exit 3"}, log);
+  const auto status = wait_for(child, 5000ms);
+  ASSERT_TRUE(status);
+  EXPECT_EQ(ChildProcess::describe(*status), "exited with code 3");
+  EXPECT_EQ(slurp(log), "hello\noops\n");
+}
+
+TEST(ChildProcess, DescribesDeathBySignal) {
+  const auto log = std::filesystem::temp_directory_path() / "child-signal.log";
+  ChildProcess child("sleep", {"/bin/sleep", "30"}, log);
+  ASSERT_EQ(kill(child.pid(), SIGKILL), 0);
+  const auto status = wait_for(child, 5000ms);
+  ASSERT_TRUE(status);
+  EXPECT_EQ(ChildProcess::describe(*status).rfind("killed by signal 9", 0), 0u);
+}
+
+TEST(ChildProcess, DestructorTerminatesAndReapsARunningChild) {
+  pid_t pid = 0;
+  {
+    ChildProcess child("sleep", {"/bin/sleep", "30"},
+                       std::filesystem::temp_directory_path() / "child-dtor.log");
+    pid = child.pid();
+    EXPECT_EQ(kill(pid, 0), 0);
+  }
+  EXPECT_EQ(kill(pid, 0), -1) << "no orphan, no zombie";
+}
+
+TEST(ChildProcess, MissingExecutableExits127WithTheReason) {
+  const auto log = std::filesystem::temp_directory_path() / "child-missing.log";
+  ChildProcess child("nope", {"/nonexistent/binary"}, log);
+  const auto status = wait_for(child, 5000ms);
+  ASSERT_TRUE(status);
+  EXPECT_EQ(ChildProcess::describe(*status), "exited with code 127");
+  EXPECT_NE(slurp(log).find("No such file"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace platoon::launcher

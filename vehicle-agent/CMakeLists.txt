@@ -1,0 +1,8 @@
+add_library(platoon_agent STATIC src/agent_app.cpp)
+target_include_directories(platoon_agent PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+target_link_libraries(platoon_agent PUBLIC platoon::core platoon::dds PRIVATE platoon::warnings)
+add_library(platoon::agent ALIAS platoon_agent)
+
+add_executable(vehicle-agent main.cpp)
+target_link_libraries(vehicle-agent PRIVATE platoon::agent platoon::warnings)
+target_compile_definitions(vehicle-agent PRIVATE PLATOON_VERSION="${PROJECT_VERSION}")

@@ -1,0 +1,42 @@
+#pragma once
+// The vehicle-agent process: one vehicle. Each step it sends its Bsm, waits
+// for its RxFrame from the channel emulator, runs the controller, advances its
+// plant and publishes VehicleState and AccelCommand (for the CAN gateway).
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "platoon/core/scenario.hpp"
+
+namespace platoon::agent {
+
+struct AgentConfig {
+  std::filesystem::path scenario_file;
+  unsigned vehicle_id = 0;
+  std::uint32_t domain_id = 0;
+  std::string dds_config_xml;
+  std::chrono::milliseconds discovery_timeout{30000};
+  // No RxFrame for this long: the emulator is gone; give up.
+  std::chrono::milliseconds frame_timeout{30000};
+  // Test hook for the realtime clock: sleep this long before each Bsm.
+  std::chrono::milliseconds extra_delay{0};
+};
+
+class AgentApp {
+ public:
+  explicit AgentApp(AgentConfig config);  // loads the scenario; throws ConfigError
+  ~AgentApp();
+  AgentApp(const AgentApp&) = delete;
+  AgentApp& operator=(const AgentApp&) = delete;
+
+  // 0 when the scenario is done, 3 on a discovery or frame timeout, 128+signal.
+  int run();
+
+ private:
+  struct Dds;
+  AgentConfig config_;
+  core::Scenario scenario_;
+};
+
+}  // namespace platoon::agent

@@ -1,0 +1,36 @@
+// vehicle-agent: one vehicle of the platoon (plant + controller + BSM).
+#include "platoon/agent/agent_app.hpp"
+#include "platoon/dds/app_main.hpp"
+
+int main(int argc, char** argv) {
+  using namespace platoon;
+  CLI::App cli{
+      "vehicle-agent: one vehicle of the platoon. Sends its BSM every step, receives what the "
+      "channel emulator delivers, runs the consensus controller and publishes its state and "
+      "acceleration command.\n\n"
+      "Example:\n  vehicle-agent --scenario scenarios/best.textproto --id 2 --domain 7\n",
+      "vehicle-agent"};
+  cli.set_version_flag("--version", PLATOON_VERSION);
+  agent::AgentConfig config;
+  std::string scenario, dds_config_file;
+  unsigned discovery_ms = 30000, frame_ms = 30000, delay_ms = 0;
+  cli.add_option("--scenario", scenario, "scenario file (.textproto)")->required();
+  cli.add_option("--id", config.vehicle_id, "vehicle id (0 = leader)")->required();
+  dds::add_dds_options(cli, config.domain_id, dds_config_file);
+  cli.add_option("--discovery-timeout-ms", discovery_ms, "give up discovery after this long")
+      ->capture_default_str();
+  cli.add_option("--frame-timeout-ms", frame_ms, "give up when no RxFrame arrives this long")
+      ->capture_default_str();
+  cli.add_option("--extra-delay-ms", delay_ms,
+                 "test hook: sleep this long before each Bsm (a slow agent)");
+  if (auto rc = dds::parse_cli(cli, argc, argv)) return *rc;
+
+  return dds::run_guarded([&] {
+    config.scenario_file = scenario;
+    config.dds_config_xml = dds::dds_config(dds_config_file);
+    config.discovery_timeout = std::chrono::milliseconds(discovery_ms);
+    config.frame_timeout = std::chrono::milliseconds(frame_ms);
+    config.extra_delay = std::chrono::milliseconds(delay_ms);
+    return agent::AgentApp(config).run();
+  });
+}

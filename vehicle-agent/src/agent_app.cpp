@@ -1,0 +1,132 @@
+#include "platoon/agent/agent_app.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <thread>
+#include <utility>
+
+#include "platoon/core/vehicle_logic.hpp"
+#include "platoon/dds/convert.hpp"
+#include "platoon/dds/stop_signal.hpp"
+#include "platoon/dds/wire.hpp"
+
+namespace platoon::agent {
+
+namespace wire = platoon::dds;
+using Clock = std::chrono::steady_clock;
+
+struct AgentApp::Dds {
+  Dds(const AgentConfig& config)
+      : participant(config.domain_id, config.dds_config_xml),
+        bsm_topic(participant, wire::topic::kBsm),
+        bsm_writer(participant, bsm_topic, wire::Qos::lossless()),
+        state_topic(participant, wire::topic::kVehicleState),
+        state_writer(participant, state_topic, wire::Qos::lossless()),
+        command_topic(participant, wire::topic::kAccelCommand),
+        command_writer(participant, command_topic, wire::Qos::lossless()),
+        rx_topic(participant, wire::topic::rx_frame_for(config.vehicle_id)),
+        rx_reader(participant, rx_topic, wire::Qos::lossless()),
+        waitset(participant) {
+    waitset.attach(rx_reader);
+  }
+
+  wire::Participant participant;
+  wire::Topic<platoon_wire_Bsm> bsm_topic;
+  wire::Writer<platoon_wire_Bsm> bsm_writer;
+  wire::Topic<platoon_wire_VehicleState> state_topic;
+  wire::Writer<platoon_wire_VehicleState> state_writer;
+  wire::Topic<platoon_wire_AccelCommand> command_topic;
+  wire::Writer<platoon_wire_AccelCommand> command_writer;
+  wire::Topic<platoon_wire_RxFrame> rx_topic;
+  wire::Reader<platoon_wire_RxFrame> rx_reader;
+  wire::WaitSet waitset;
+};
+
+AgentApp::AgentApp(AgentConfig config)
+    : config_(std::move(config)), scenario_(core::load_scenario(config_.scenario_file)) {
+  if (config_.vehicle_id >= scenario_.vehicles) {
+    throw core::ConfigError(config_.scenario_file.string(), "vehicles",
+                            "vehicle id " + std::to_string(config_.vehicle_id) +
+                                " is not in a platoon of " + std::to_string(scenario_.vehicles));
+  }
+}
+
+AgentApp::~AgentApp() = default;
+
+int AgentApp::run() {
+  Dds d(config_);
+  const unsigned id = config_.vehicle_id;
+  const std::uint32_t steps = scenario_.steps();
+
+  // Our Bsm must reach the emulator and its frames must reach us before the
+  // first step, or step 0 could be lost to discovery.
+  const auto discovery_deadline = Clock::now() + config_.discovery_timeout;
+  while (d.bsm_writer.matched() < 1 || d.rx_reader.matched() < 1) {
+    if (int sig = dds::stop_signal()) return 128 + sig;
+    if (Clock::now() > discovery_deadline) {
+      spdlog::error("vehicle {}: no channel emulator found within {} ms", id,
+                    config_.discovery_timeout.count());
+      return 3;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+
+  core::VehicleLogic vehicle(scenario_, id);
+  std::uint64_t refused_frames = 0, write_errors = 0;
+  auto send_bsm = [&] {
+    if (config_.extra_delay.count() > 0) std::this_thread::sleep_for(config_.extra_delay);
+    if (d.bsm_writer.write(dds::to_wire(vehicle.current_bsm(), scenario_.step_s)) < 0) {
+      ++write_errors;
+    }
+  };
+  send_bsm();
+  auto last_frame = Clock::now();
+  while (vehicle.step() < steps) {
+    bool got_frame = false;
+    d.rx_reader.take_each([&](const platoon_wire_RxFrame& frame) {
+      got_frame = true;
+      if (frame.receiver != id || frame.step < vehicle.step()) {
+        ++refused_frames;
+        return;
+      }
+      const core::RxContent content = dds::from_wire(frame);
+      const std::uint32_t k = vehicle.step();
+      const core::PlantState before = vehicle.state();
+      const std::optional<double> u = vehicle.on_frame(content);
+      if (!u) {
+        ++refused_frames;
+        return;
+      }
+      const core::StateRow row{k, id, before.x_m, before.v_mps, before.a_mps2, *u};
+      if (d.state_writer.write(dds::to_wire(row)) < 0) ++write_errors;
+      const platoon_wire_AccelCommand command{
+          static_cast<uint16_t>(id),
+          k,
+          k,
+          std::llround(static_cast<double>(k) * scenario_.step_s * 1e9),
+          *u,
+          true};
+      if (d.command_writer.write(command) < 0) ++write_errors;
+      if (vehicle.step() < steps) send_bsm();
+    });
+    if (got_frame) last_frame = Clock::now();
+    if (vehicle.step() >= steps) break;
+    if (int sig = dds::stop_signal()) return 128 + sig;
+    if (Clock::now() - last_frame > config_.frame_timeout) {
+      spdlog::error("vehicle {}: no RxFrame for step {} within {} ms; emulator gone?", id,
+                    vehicle.step(), config_.frame_timeout.count());
+      return 3;
+    }
+    d.waitset.wait(std::chrono::milliseconds(100));
+  }
+  d.state_writer.wait_for_acks(DDS_SECS(10));
+  d.command_writer.wait_for_acks(DDS_SECS(10));
+  d.bsm_writer.wait_for_acks(DDS_SECS(10));
+  if (refused_frames > 0 || write_errors > 0) {
+    spdlog::warn("vehicle {}: {} frames refused, {} write errors", id, refused_frames,
+                 write_errors);
+  }
+  return write_errors == 0 ? 0 : 4;
+}
+
+}  // namespace platoon::agent
