@@ -90,11 +90,12 @@ int main(int argc, char** argv) {
     const core::Scenario scenario = core::load_scenario(simulate_scenario);
     const auto start = std::chrono::steady_clock::now();
     core::RunRecord record = core::simulate_in_process(scenario);
-    const double wall =
+    launcher::RunTiming timing;  // one process: no start-up to speak of
+    timing.wall_seconds = timing.stepping_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const std::filesystem::path out(simulate_out);
     std::filesystem::create_directories(out);
-    const auto summary = launcher::make_summary(scenario, record.states, record.links, wall);
+    const auto summary = launcher::make_summary(scenario, record.states, record.links, timing);
     core::write_states_csv(out / "states.csv", std::move(record.states));
     core::write_links_csv(out / "links.csv", std::move(record.links));
     std::ofstream(out / "summary.json") << summary.dump(2) << "\n";

@@ -1,4 +1,6 @@
 // vehicle-agent: one vehicle of the platoon (plant + controller + BSM).
+#include <spdlog/spdlog.h>
+
 #include "platoon/agent/agent_app.hpp"
 #include "platoon/dds/app_main.hpp"
 
@@ -17,6 +19,8 @@ int main(int argc, char** argv) {
   cli.add_option("--scenario", scenario, "scenario file (.textproto)")->required();
   cli.add_option("--id", config.vehicle_id, "vehicle id (0 = leader)")->required();
   dds::add_dds_options(cli, config.domain_id, dds_config_file);
+  cli.add_option("--expect-recorders", config.expect_recorders,
+                 "wait until this many recorders have joined before step 0");
   cli.add_option("--discovery-timeout-ms", discovery_ms, "give up discovery after this long")
       ->capture_default_str();
   cli.add_option("--frame-timeout-ms", frame_ms, "give up when no RxFrame arrives this long")
@@ -31,6 +35,8 @@ int main(int argc, char** argv) {
     config.discovery_timeout = std::chrono::milliseconds(discovery_ms);
     config.frame_timeout = std::chrono::milliseconds(frame_ms);
     config.extra_delay = std::chrono::milliseconds(delay_ms);
-    return agent::AgentApp(config).run();
+    const int rc = agent::AgentApp(config).run();
+    spdlog::debug("DDS entities deleted");
+    return rc;
   });
 }

@@ -1,5 +1,6 @@
 #include "platoon/dds/app_main.hpp"
 
+#include <spdlog/cfg/env.h>
 #include <spdlog/spdlog.h>
 
 #include "platoon/core/scenario.hpp"
@@ -20,6 +21,7 @@ std::optional<int> parse_cli(CLI::App& cli, int argc, char** argv) {
 
 int run_guarded(const std::function<int()>& body) {
   install_stop_signal_handlers();
+  spdlog::cfg::load_env_levels();  // SPDLOG_LEVEL=debug etc.
   try {
     return body();
   } catch (const core::ConfigError& e) {

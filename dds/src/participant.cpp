@@ -20,6 +20,11 @@ std::string loopback_config_xml(unsigned max_participants) {
       "<Discovery><ParticipantIndex>auto</ParticipantIndex>"
       "<MaxAutoParticipantIndex>{}</MaxAutoParticipantIndex>"
       "<Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
+      // Readers acknowledge only when asked by a heartbeat; the default base
+      // interval (100 ms) makes every writer's final wait_for_acks cost up to
+      // 100 ms. On loopback a 10 ms base is cheap.
+      "<Internal><HeartbeatInterval min=\"1ms\" minsched=\"2ms\">10ms</HeartbeatInterval>"
+      "</Internal>"
       "</Domain></CycloneDDS>",
       max_participants);
 }

@@ -59,8 +59,13 @@ std::vector<ChildProcess> start_children(const RunOptions& options, const core::
   children.emplace_back("channel-emulator", emulator, logs / "channel-emulator.log");
 
   for (unsigned i = 0; i < scenario.vehicles; ++i) {
-    std::vector<std::string> agent = {(options.bin_dir / "vehicle-agent").string(), "--scenario",
-                                      scenario_path, "--id", std::to_string(i)};
+    std::vector<std::string> agent = {(options.bin_dir / "vehicle-agent").string(),
+                                      "--scenario",
+                                      scenario_path,
+                                      "--id",
+                                      std::to_string(i),
+                                      "--expect-recorders",
+                                      "1"};
     agent.insert(agent.end(), dds_args.begin(), dds_args.end());
     const std::string name = fmt::format("vehicle-agent {}", i);
     children.emplace_back(name, agent, logs / fmt::format("vehicle-agent-{}.log", i));
@@ -83,9 +88,11 @@ int run_platoon(const RunOptions& options) {
   const std::size_t expected_links = static_cast<std::size_t>(steps) * scenario.links().size();
 
   std::filesystem::create_directories(options.out_dir);
-  // Loopback only, with room for every process of the run in the participant
-  // index range Cyclone probes.
-  const std::string xml = dds::loopback_config_xml(std::max(60u, scenario.vehicles + 10));
+  // Loopback only. The domain is the run's own, so the participant indices
+  // Cyclone probes need only cover this run's processes (N agents, the
+  // emulator, this recorder) and a few observers; a tighter range makes
+  // unicast discovery faster.
+  const std::string xml = dds::loopback_config_xml(scenario.vehicles + 12);
   const std::filesystem::path dds_config_file = options.out_dir / "cyclonedds.xml";
   write_text(dds_config_file, xml);
   const std::uint32_t domain_id =
@@ -98,9 +105,14 @@ int run_platoon(const RunOptions& options) {
   const bool tty = isatty(STDERR_FILENO) != 0;
   std::size_t last_progress_decile = 0;
   auto last_sample = SteadyClock::now();
+  std::optional<SteadyClock::time_point> first_step_at, last_step_at;
 
   for (;;) {
-    if (recorder.poll(std::chrono::milliseconds(50)) > 0) last_sample = SteadyClock::now();
+    if (recorder.poll(std::chrono::milliseconds(50)) > 0) {
+      last_sample = SteadyClock::now();
+      if (!first_step_at && !recorder.states().empty()) first_step_at = last_sample;
+      if (!last_step_at && recorder.states().size() == expected_states) last_step_at = last_sample;
+    }
     if (int sig = dds::stop_signal()) {
       terminate_all(children);
       std::cerr << "\nplatoon: stopped by signal " << sig << "\n";
@@ -150,8 +162,14 @@ int run_platoon(const RunOptions& options) {
          SteadyClock::now() < drain_deadline) {
     recorder.poll(std::chrono::milliseconds(20));
   }
-  const double wall_seconds =
-      std::chrono::duration<double>(SteadyClock::now() - wall_start).count();
+  const auto seconds = [](SteadyClock::duration d) {
+    return std::chrono::duration<double>(d).count();
+  };
+  RunTiming timing;
+  timing.wall_seconds = seconds(SteadyClock::now() - wall_start);
+  if (first_step_at) timing.startup_seconds = seconds(*first_step_at - wall_start);
+  if (first_step_at && last_step_at)
+    timing.stepping_seconds = seconds(*last_step_at - *first_step_at);
   if (options.progress && tty) std::cerr << "\n";
   if (recorder.states().size() != expected_states || recorder.links().size() != expected_links) {
     std::cerr << fmt::format(
@@ -170,7 +188,7 @@ int run_platoon(const RunOptions& options) {
 
   std::vector<core::StateRow> states = recorder.take_states();
   std::vector<core::LinkRow> links = recorder.take_links();
-  const nlohmann::ordered_json summary = make_summary(scenario, states, links, wall_seconds);
+  const nlohmann::ordered_json summary = make_summary(scenario, states, links, timing);
   core::write_states_csv(options.out_dir / "states.csv", std::move(states));
   core::write_links_csv(options.out_dir / "links.csv", std::move(links));
   write_text(options.out_dir / "summary.json", summary.dump(2) + "\n");

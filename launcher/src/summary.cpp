@@ -25,7 +25,8 @@ LinkAccounting account(const std::vector<core::LinkRow>& links) {
 
 nlohmann::ordered_json make_summary(const core::Scenario& scenario,
                                     const std::vector<core::StateRow>& states,
-                                    const std::vector<core::LinkRow>& links, double wall_seconds) {
+                                    const std::vector<core::LinkRow>& links,
+                                    const RunTiming& timing) {
   const LinkAccounting a = account(links);
   const core::PlatoonMetrics m =
       core::compute_metrics(states, scenario.vehicles, scenario.desired_gap_m);
@@ -39,9 +40,11 @@ nlohmann::ordered_json make_summary(const core::Scenario& scenario,
   j["comm_links"] = scenario.links().size();
   j["steps"] = scenario.steps();
   j["sim_seconds"] = sim_seconds;
-  j["wall_seconds"] = wall_seconds;
-  j["real_time_factor"] = wall_seconds > 0 ? sim_seconds / wall_seconds : 0.0;
-  j["wall_ms_per_step"] = 1e3 * wall_seconds / static_cast<double>(scenario.steps());
+  j["wall_seconds"] = timing.wall_seconds;
+  j["startup_seconds"] = timing.startup_seconds;
+  j["stepping_seconds"] = timing.stepping_seconds;
+  j["real_time_factor"] = timing.wall_seconds > 0 ? sim_seconds / timing.wall_seconds : 0.0;
+  j["wall_ms_per_step"] = 1e3 * timing.stepping_seconds / static_cast<double>(scenario.steps());
   j["tx"] = a.tx;
   j["delivered"] = a.delivered;
   j["erased"] = a.erased;
@@ -56,19 +59,19 @@ nlohmann::ordered_json make_summary(const core::Scenario& scenario,
 }
 
 std::string human_summary(const nlohmann::ordered_json& s) {
+  const auto num = [&](const char* key) { return s[key].get<double>(); };
+  const auto count = [&](const char* key) { return s[key].get<std::uint64_t>(); };
   return fmt::format(
-      "{}: {} vehicles, {} steps ({:.1f} s simulated) in {:.2f} s wall ({:.0f}x real time)\n"
+      "{}: {} vehicles, {} steps ({:.1f} s simulated) in {:.2f} s wall ({:.0f}x real time; "
+      "{:.3f} ms/step after {:.2f} s start-up)\n"
       "  channel {}: tx {}  delivered {}  erased {}  unmodeled {}  (delivery ratio {:.3f})\n"
       "  mean |spacing error| {:.3f} m (max {:.3f})  mean speed diff {:.3f} m/s  "
       "mean accel diff {:.3f} m/s^2",
-      s["scenario"].get<std::string>(), s["vehicles"].get<unsigned>(), s["steps"].get<unsigned>(),
-      s["sim_seconds"].get<double>(), s["wall_seconds"].get<double>(),
-      s["real_time_factor"].get<double>(), s["channel"].get<std::string>(),
-      s["tx"].get<std::uint64_t>(), s["delivered"].get<std::uint64_t>(),
-      s["erased"].get<std::uint64_t>(), s["unmodeled_loss"].get<std::uint64_t>(),
-      s["delivery_ratio"].get<double>(), s["mean_abs_spacing_error_m"].get<double>(),
-      s["max_abs_spacing_error_m"].get<double>(), s["mean_speed_diff_mps"].get<double>(),
-      s["mean_accel_diff_mps2"].get<double>());
+      s["scenario"].get<std::string>(), count("vehicles"), count("steps"), num("sim_seconds"),
+      num("wall_seconds"), num("real_time_factor"), num("wall_ms_per_step"), num("startup_seconds"),
+      s["channel"].get<std::string>(), count("tx"), count("delivered"), count("erased"),
+      count("unmodeled_loss"), num("delivery_ratio"), num("mean_abs_spacing_error_m"),
+      num("max_abs_spacing_error_m"), num("mean_speed_diff_mps"), num("mean_accel_diff_mps2"));
 }
 
 }  // namespace platoon::launcher

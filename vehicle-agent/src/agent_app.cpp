@@ -58,10 +58,11 @@ int AgentApp::run() {
   const unsigned id = config_.vehicle_id;
   const std::uint32_t steps = scenario_.steps();
 
-  // Our Bsm must reach the emulator and its frames must reach us before the
-  // first step, or step 0 could be lost to discovery.
+  // Our Bsm must reach the emulator, its frames must reach us and our states
+  // the recorders before the first step, or step 0 could be lost to discovery.
   const auto discovery_deadline = Clock::now() + config_.discovery_timeout;
-  while (d.bsm_writer.matched() < 1 || d.rx_reader.matched() < 1) {
+  while (d.bsm_writer.matched() < 1 || d.rx_reader.matched() < 1 ||
+         d.state_writer.matched() < config_.expect_recorders) {
     if (int sig = dds::stop_signal()) return 128 + sig;
     if (Clock::now() > discovery_deadline) {
       spdlog::error("vehicle {}: no channel emulator found within {} ms", id,
@@ -119,6 +120,7 @@ int AgentApp::run() {
     }
     d.waitset.wait(std::chrono::milliseconds(100));
   }
+  spdlog::debug("vehicle {}: last step done", id);
   d.state_writer.wait_for_acks(DDS_SECS(10));
   d.command_writer.wait_for_acks(DDS_SECS(10));
   d.bsm_writer.wait_for_acks(DDS_SECS(10));
@@ -126,6 +128,7 @@ int AgentApp::run() {
     spdlog::warn("vehicle {}: {} frames refused, {} write errors", id, refused_frames,
                  write_errors);
   }
+  spdlog::debug("vehicle {}: acknowledged", id);
   return write_errors == 0 ? 0 : 4;
 }
 

@@ -11,4 +11,5 @@ platoon_unit_test(core_tests
     test_link_model.cpp
     test_scenario.cpp
     test_records.cpp
+    test_channel_world.cpp
   LIBS platoon::core Boost::headers)

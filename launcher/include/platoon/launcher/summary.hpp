@@ -15,9 +15,18 @@ struct LinkAccounting {
 };
 LinkAccounting account(const std::vector<core::LinkRow>& links);
 
+// Wall-clock split of a run: from launch to the first recorded step (process
+// start and DDS discovery), and from there to the last one (the stepping).
+struct RunTiming {
+  double wall_seconds = 0.0;
+  double startup_seconds = 0.0;
+  double stepping_seconds = 0.0;
+};
+
 nlohmann::ordered_json make_summary(const core::Scenario& scenario,
                                     const std::vector<core::StateRow>& states,
-                                    const std::vector<core::LinkRow>& links, double wall_seconds);
+                                    const std::vector<core::LinkRow>& links,
+                                    const RunTiming& timing);
 
 // The short human summary printed at the end of a run.
 std::string human_summary(const nlohmann::ordered_json& summary);

@@ -16,6 +16,9 @@ struct AgentConfig {
   unsigned vehicle_id = 0;
   std::uint32_t domain_id = 0;
   std::string dds_config_xml;
+  // Wait until this many recorders read our VehicleState before step 0, or
+  // the first states could be lost to discovery (volatile durability).
+  unsigned expect_recorders = 0;
   std::chrono::milliseconds discovery_timeout{30000};
   // No RxFrame for this long: the emulator is gone; give up.
   std::chrono::milliseconds frame_timeout{30000};

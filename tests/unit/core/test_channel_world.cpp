@@ -1,0 +1,180 @@
+// ChannelWorld (the emulator's logic), VehicleLogic (the agent's logic) and
+// the in-process reference run built from both.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "platoon/core/channel_world.hpp"
+
+namespace platoon::core {
+namespace {
+
+Scenario scenario_with(const std::string& channel, const std::string& extra = "") {
+  return parse_scenario("name: \"t\" vehicles: 5 duration_s: 60 seed: 4 desired_gap_m: 25 " +
+                            extra + " channel { " + channel + " }",
+                        "unit.textproto");
+}
+
+TEST(InProcessRun, IdealChannelConvergesToTheDesiredGaps) {
+  // Start off formation (each follower 3..-6 m off its slot), constant leader.
+  const Scenario s = scenario_with(
+      "ideal {}",
+      "initial_offset_m: [0, 3, -2, 4, -6] leader { waypoint { t_s: 0 speed_mps: 20 } }");
+  const RunRecord run = simulate_in_process(s);
+  ASSERT_EQ(run.states.size(), 5u * s.steps());
+  const auto at = [&](std::uint32_t step, unsigned v) -> const StateRow& {
+    return run.states[static_cast<std::size_t>(step) * 5 + v];
+  };
+  EXPECT_NEAR(at(0, 1).x_m, -25.0 + 3.0, 1e-12) << "offsets applied";
+  const std::uint32_t last = s.steps() - 1;
+  for (unsigned v = 1; v < 5; ++v) {
+    EXPECT_NEAR(at(last, v - 1).x_m - at(last, v).x_m, 25.0, 1e-3) << "vehicle " << v;
+    EXPECT_NEAR(at(last, v).v_mps, 20.0, 1e-3);
+  }
+  EXPECT_EQ(run.counters.erased, 0u);
+  EXPECT_EQ(run.counters.delivered, run.counters.tx);
+  EXPECT_EQ(run.counters.tx, 6u * s.steps());
+}
+
+TEST(InProcessRun, SameScenarioSameRecordAndSeedChangesTheChannel) {
+  const Scenario a = scenario_with("iid { loss_probability: 0.3 }");
+  Scenario b = a;
+  b.seed = 5;
+  const RunRecord r1 = simulate_in_process(a), r2 = simulate_in_process(a),
+                  r3 = simulate_in_process(b);
+  ASSERT_EQ(r1.links.size(), r2.links.size());
+  bool differs_from_other_seed = false;
+  for (std::size_t i = 0; i < r1.links.size(); ++i) {
+    EXPECT_EQ(r1.links[i].outcome, r2.links[i].outcome);
+    differs_from_other_seed |= r1.links[i].outcome != r3.links[i].outcome;
+  }
+  EXPECT_TRUE(differs_from_other_seed);
+  for (std::size_t i = 0; i < r1.states.size(); ++i) EXPECT_EQ(r1.states[i].x_m, r2.states[i].x_m);
+}
+
+TEST(ChannelWorld, RadarAndDeliveriesFollowTheTopologyInBitOrder) {
+  const Scenario s = scenario_with("ideal {}");
+  ChannelWorld world(s);
+  std::vector<std::optional<BsmInfo>> bsms;
+  for (unsigned i = 0; i < 5; ++i) bsms.push_back(BsmInfo{i, 0, -25.0 * i, 20.0 - i, 0.0});
+  const WorldStep out = world.step(0, bsms);
+  ASSERT_EQ(out.frames.size(), 5u);
+  EXPECT_FALSE(out.frames[0].radar) << "the leader has no predecessor";
+  ASSERT_TRUE(out.frames[3].radar);
+  EXPECT_DOUBLE_EQ(out.frames[3].radar->gap_m, 25.0);
+  EXPECT_DOUBLE_EQ(out.frames[3].radar->relative_speed_mps, 1.0);
+  EXPECT_TRUE(out.frames[1].delivered.empty()) << "follower 1 hears only radar";
+  ASSERT_EQ(out.frames[4].delivered.size(), 3u);
+  EXPECT_EQ(out.frames[4].delivered[2].sender, 2u);
+  const std::vector<std::pair<unsigned, unsigned>> order = {{0, 2}, {0, 3}, {1, 3},
+                                                            {0, 4}, {1, 4}, {2, 4}};
+  ASSERT_EQ(out.events.size(), order.size());
+  for (std::size_t l = 0; l < order.size(); ++l) {
+    EXPECT_EQ(out.events[l].sender, order[l].first);
+    EXPECT_EQ(out.events[l].receiver, order[l].second);
+    EXPECT_DOUBLE_EQ(out.events[l].distance_m, 25.0 * (order[l].second - order[l].first));
+  }
+}
+
+TEST(ChannelWorld, MissingBsmIsUnmodeledOnEveryLinkOfItsSenderAndCarriedForward) {
+  const Scenario s = scenario_with("ideal {}");
+  ChannelWorld world(s);
+  std::vector<std::optional<BsmInfo>> bsms;
+  for (unsigned i = 0; i < 5; ++i) bsms.push_back(BsmInfo{i, 0, -25.0 * i, 20.0, 1.0});
+  world.step(0, bsms);
+  bsms[0].reset();  // the leader's step-1 BSM did not make the deadline
+  for (unsigned i = 1; i < 5; ++i) bsms[i] = BsmInfo{i, 1, -25.0 * i + 2.0, 20.1, 1.0};
+  const WorldStep out = world.step(1, bsms);
+  unsigned unmodeled = 0;
+  for (const LinkRow& e : out.events) {
+    if (e.sender == 0) {
+      EXPECT_EQ(e.outcome, LinkOutcome::Unmodeled);
+      EXPECT_EQ(e.reason, LossReason::DeadlineMiss);
+      ++unmodeled;
+    } else {
+      EXPECT_EQ(e.outcome, LinkOutcome::Delivered);
+    }
+  }
+  EXPECT_EQ(unmodeled, 3u);
+  // The world carries the leader forward at constant acceleration: x + vT + aT^2/2.
+  ASSERT_TRUE(out.frames[1].radar);
+  EXPECT_NEAR(out.frames[1].radar->gap_m, (0.0 + 2.0 + 0.005) - (-25.0 + 2.0), 1e-12);
+  const ChannelCounters& c = world.counters();
+  EXPECT_EQ(c.tx, 12u);
+  EXPECT_EQ(c.tx, c.delivered + c.erased + c.unmodeled);
+  EXPECT_EQ(c.unmodeled, 3u);
+  EXPECT_EQ(c.deadline_misses, 1u);
+}
+
+TEST(ChannelWorld, ErasedBsmsCarryTheModelsReason) {
+  const Scenario s = scenario_with("iid { loss_probability: 1.0 }");
+  ChannelWorld world(s);
+  std::vector<std::optional<BsmInfo>> bsms;
+  for (unsigned i = 0; i < 5; ++i) bsms.push_back(BsmInfo{i, 0, -25.0 * i, 20.0, 0.0});
+  const WorldStep out = world.step(0, bsms);
+  for (const LinkRow& e : out.events) {
+    EXPECT_EQ(e.outcome, LinkOutcome::Erased);
+    EXPECT_EQ(e.reason, LossReason::Iid);
+  }
+  for (const RxContent& f : out.frames) EXPECT_TRUE(f.delivered.empty());
+}
+
+TEST(VehicleLogic, RefusesAFrameForAnotherStepOrWithoutRadar) {
+  const Scenario s = scenario_with("ideal {}");
+  VehicleLogic follower(s, 2);
+  RxContent frame;
+  frame.step = 1;
+  frame.radar = RadarMeasurement{25.0, 0.0};
+  EXPECT_FALSE(follower.on_frame(frame)) << "step 1 while at step 0";
+  frame.step = 0;
+  frame.radar.reset();
+  EXPECT_FALSE(follower.on_frame(frame)) << "a follower never drives without its radar";
+  EXPECT_EQ(follower.step(), 0u);
+  frame.radar = RadarMeasurement{25.0, 0.0};
+  EXPECT_TRUE(follower.on_frame(frame));
+  EXPECT_EQ(follower.step(), 1u);
+}
+
+TEST(VehicleLogic, LeaderFollowsItsProfileAndIgnoresTheChannel) {
+  const Scenario s = scenario_with("ideal {}");  // paper profile: 20 m/s, then down to 15
+  VehicleLogic leader(s, 0);
+  RxContent frame;
+  for (std::uint32_t k = 0; k < 150; ++k) {
+    frame.step = k;
+    ASSERT_TRUE(leader.on_frame(frame));
+  }
+  EXPECT_NEAR(leader.state().v_mps, s.leader.speed_at(15.0), 1e-9);
+}
+
+TEST(VehicleLogic, DropPolicyIgnoresStaleNeighboursExtrapolateUsesThem) {
+  // Follower 2 hears the leader 10 m ahead of its slot at step 0 only. Radar
+  // always reports the desired gap, so every command comes from the leader
+  // term: Kp (x_0 - x_2 - 2 r) + Kd (v_0 - v_2).
+  for (const char* policy : {"STALE_EXTRAPOLATE", "STALE_DROP"}) {
+    SCOPED_TRACE(policy);
+    const Scenario s =
+        scenario_with("ideal {}", std::string("controller { stale_policy: ") + policy + " }");
+    VehicleLogic v(s, 2);
+    RxContent frame;
+    frame.radar = RadarMeasurement{25.0, 0.0};
+    frame.step = 0;
+    frame.delivered.push_back(BsmInfo{0, 0, 10.0, 20.0, 0.0});
+    const auto u0 = v.on_frame(frame);
+    ASSERT_TRUE(u0);
+    EXPECT_NEAR(*u0, 0.5 * 10.0, 1e-12) << "a fresh BSM is used by both policies";
+    frame.delivered.clear();
+    frame.step = 1;
+    const auto u1 = v.on_frame(frame);
+    ASSERT_TRUE(u1);
+    if (std::string(policy) == "STALE_DROP") {
+      EXPECT_EQ(*u1, 0.0) << "a BSM one step old is a link down";
+    } else {
+      // Leader extrapolated to x = 10 + 20 * 0.1 = 12, v = 20.
+      const PlantState f = step_plant(s.initial_state(2), 5.0, 0.1);
+      EXPECT_NEAR(*u1, 0.5 * (12.0 - f.x_m - 50.0) + 1.0 * (20.0 - f.v_mps), 1e-12);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace platoon::core
