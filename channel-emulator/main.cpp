@@ -24,6 +24,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   cli.add_option("--expect-recorders", config.expect_recorders,
                  "wait until this many recorders have joined before step 0");
+  cli.add_flag("--resume", config.resume,
+               "restarted mid-run: start at the agents' current step and restore the profile "
+               "switches the run's recorder retained");
   cli.add_option("--discovery-timeout-ms", discovery_ms, "give up discovery after this long")
       ->capture_default_str();
   cli.add_option("--stall-timeout-ms", stall_ms, "lockstep: abort when no Bsm arrives this long")

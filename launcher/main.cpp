@@ -7,6 +7,8 @@
 
 #include "platoon/core/channel_world.hpp"
 #include "platoon/dds/app_main.hpp"
+#include "platoon/launcher/inject.hpp"
+#include "platoon/launcher/profiles_browser.hpp"
 #include "platoon/launcher/run_platoon.hpp"
 #include "platoon/launcher/summary.hpp"
 
@@ -27,6 +29,9 @@ int main(int argc, char** argv) {
       "  platoon run scenarios/worst.textproto --out out/worst\n"
       "  platoon run scenarios/best.textproto --out out/best --seed 7 --clock realtime\n"
       "  platoon validate scenarios/*.textproto\n"
+      "  platoon inject profiles/high-cc.textproto --link 0:4 --domain 42 --dds-config "
+      "out/worst/cyclonedds.xml\n"
+      "  platoon profiles show profiles/high-cc.textproto --distance 175\n"
       "  platoon simulate scenarios/worst.textproto --out out/ref   # in-process reference\n",
       "platoon"};
   cli.set_version_flag("--version", PLATOON_VERSION);
@@ -67,6 +72,45 @@ int main(int argc, char** argv) {
   simulate_cmd->add_option("scenario", simulate_scenario, "scenario file")->required();
   simulate_cmd->add_option("--out", simulate_out, "output directory")->required();
 
+  launcher::InjectOptions inject;
+  std::string inject_file, inject_link, inject_distance, inject_dds_config;
+  unsigned inject_sender = 0, inject_receiver = 0;
+  double inject_timeout_s = 10.0;
+  CLI::App* inject_cmd = cli.add_subcommand(
+      "inject",
+      "switch the loss profile of a running platoon's links at the next step; exit 0 "
+      "accepted, 1 rejected, 2 no emulator answered");
+  inject_cmd
+      ->add_option("profile", inject_file,
+                   "a LossProfile (as in profiles/) or a Channel, text format")
+      ->required();
+  auto* link_opt = inject_cmd->add_option("--link", inject_link, "one directed link S:R");
+  auto* sender_opt = inject_cmd->add_option("--sender", inject_sender, "the links of sender S");
+  auto* receiver_opt =
+      inject_cmd->add_option("--receiver", inject_receiver, "the links of receiver R");
+  auto* distance_opt =
+      inject_cmd->add_option("--distance", inject_distance, "links whose distance is in A:B m now");
+  link_opt->excludes(sender_opt, receiver_opt, distance_opt);
+  sender_opt->excludes(receiver_opt, distance_opt);
+  receiver_opt->excludes(distance_opt);
+  dds::add_dds_options(*inject_cmd, inject.domain_id, inject_dds_config);
+  inject_cmd->add_option("--id", inject.command_id, "command id (default: made up)");
+  inject_cmd->add_option("--timeout", inject_timeout_s, "seconds to wait for the answer")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+
+  CLI::App* profiles_cmd = cli.add_subcommand("profiles", "browse the loss-profile library");
+  profiles_cmd->require_subcommand(1);
+  std::string profiles_dir = "profiles", profile_to_show;
+  double show_distance = 0.0;
+  CLI::App* list_cmd = profiles_cmd->add_subcommand("list", "one line per profile file");
+  list_cmd->add_option("dir", profiles_dir, "directory (default: profiles)")
+      ->check(CLI::ExistingDirectory);
+  CLI::App* show_cmd = profiles_cmd->add_subcommand("show", "a profile's tables");
+  show_cmd->add_option("file", profile_to_show, "profile file")->required();
+  auto* show_distance_opt =
+      show_cmd->add_option("--distance", show_distance, "only the table nearest this distance (m)");
+
   if (auto rc = dds::parse_cli(cli, argc, argv)) return *rc;
 
   return dds::run_guarded([&]() -> int {
@@ -78,6 +122,28 @@ int main(int argc, char** argv) {
       run.progress = !no_progress;
       run.bin_dir = own_directory();
       return launcher::run_platoon(run);
+    }
+    if (*inject_cmd) {
+      inject.profile_file = inject_file;
+      if (*link_opt) inject.target = launcher::parse_link_target(inject_link);
+      if (*sender_opt) inject.target = {core::ProfileTarget::Scope::Sender, inject_sender, 0, 0, 0};
+      if (*receiver_opt) {
+        inject.target = {core::ProfileTarget::Scope::Receiver, 0, inject_receiver, 0, 0};
+      }
+      if (*distance_opt) inject.target = launcher::parse_distance_target(inject_distance);
+      inject.dds_config_xml = dds::dds_config(inject_dds_config);
+      inject.timeout = std::chrono::milliseconds(static_cast<long>(inject_timeout_s * 1e3));
+      return launcher::inject_profile(inject);
+    }
+    if (*list_cmd) {
+      std::cout << launcher::list_profiles(profiles_dir);
+      return 0;
+    }
+    if (*show_cmd) {
+      std::cout << launcher::show_profile(
+          profile_to_show,
+          *show_distance_opt ? std::optional<double>(show_distance) : std::nullopt);
+      return 0;
     }
     if (*validate_cmd) {
       for (const std::string& file : to_validate) {

@@ -10,12 +10,15 @@ int main(int argc, char** argv) {
       "vehicle-agent: one vehicle of the platoon. Sends its BSM every step, receives what the "
       "channel emulator delivers, runs the consensus controller and publishes its state and "
       "acceleration command.\n\n"
-      "Example:\n  vehicle-agent --scenario scenarios/best.textproto --id 2 --domain 7\n",
+      "Examples:\n  vehicle-agent --scenario scenarios/best.textproto --id 2 --domain 7\n"
+      "  vehicle-agent --scenario scenarios/best.textproto --id 2 --domain 7 --plant can\n"
+      "      (HIL: speed and acceleration from the ECU via can-gateway's VehicleFeedback)\n",
       "vehicle-agent"};
   cli.set_version_flag("--version", PLATOON_VERSION);
   agent::AgentConfig config;
   std::string scenario, dds_config_file;
-  unsigned discovery_ms = 30000, frame_ms = 30000, delay_ms = 0;
+  unsigned discovery_ms = 30000, frame_ms = 30000, delay_ms = 0, feedback_ms = 2000;
+  std::string plant = "model";
   cli.add_option("--scenario", scenario, "scenario file (.textproto)")->required();
   cli.add_option("--id", config.vehicle_id, "vehicle id (0 = leader)")->required();
   dds::add_dds_options(cli, config.domain_id, dds_config_file);
@@ -27,6 +30,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   cli.add_option("--extra-delay-ms", delay_ms,
                  "test hook: sleep this long before each Bsm (a slow agent)");
+  cli.add_option("--plant", plant,
+                 "model: internal double integrator; can: HIL, speed and acceleration from "
+                 "VehicleFeedback (can-gateway + ECU)")
+      ->check(CLI::IsMember({"model", "can"}))
+      ->capture_default_str();
+  cli.add_option("--feedback-timeout-ms", feedback_ms,
+                 "--plant can: give up (exit 5) when no VehicleFeedback arrives this long")
+      ->capture_default_str();
   if (auto rc = dds::parse_cli(cli, argc, argv)) return *rc;
 
   return dds::run_guarded([&] {
@@ -35,6 +46,8 @@ int main(int argc, char** argv) {
     config.discovery_timeout = std::chrono::milliseconds(discovery_ms);
     config.frame_timeout = std::chrono::milliseconds(frame_ms);
     config.extra_delay = std::chrono::milliseconds(delay_ms);
+    config.plant = plant == "can" ? agent::Plant::Can : agent::Plant::Model;
+    config.feedback_timeout = std::chrono::milliseconds(feedback_ms);
     const int rc = agent::AgentApp(config).run();
     spdlog::debug("DDS entities deleted");
     return rc;

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <map>
 #include <thread>
 #include <utility>
@@ -25,6 +26,12 @@ struct EmulatorApp::Dds {
         link_writer(participant, link_topic, wire::Qos::lossless()),
         status_topic(participant, wire::topic::kRunStatus),
         status_writer(participant, status_topic, wire::Qos::latest_state()),
+        command_topic(participant, wire::topic::kProfileCommand),
+        command_reader(participant, command_topic, wire::Qos::durable_commands()),
+        retained_topic(participant, wire::topic::kRetainedProfileCommand),
+        retained_reader(participant, retained_topic, wire::Qos::durable_commands()),
+        ack_topic(participant, wire::topic::kProfileAck),
+        ack_writer(participant, ack_topic, wire::Qos::durable_commands()),
         waitset(participant) {
     rx_topics.reserve(vehicles);
     rx_writers.reserve(vehicles);
@@ -35,17 +42,6 @@ struct EmulatorApp::Dds {
     waitset.attach(bsm_reader);
   }
 
-  wire::Participant participant;
-  wire::Topic<platoon_wire_Bsm> bsm_topic;
-  wire::Reader<platoon_wire_Bsm> bsm_reader;
-  wire::Topic<platoon_wire_LinkEventBatch> link_topic;
-  wire::Writer<platoon_wire_LinkEventBatch> link_writer;
-  wire::Topic<platoon_wire_RunStatus> status_topic;
-  wire::Writer<platoon_wire_RunStatus> status_writer;
-  std::vector<wire::Topic<platoon_wire_RxFrame>> rx_topics;
-  std::vector<wire::Writer<platoon_wire_RxFrame>> rx_writers;
-  wire::WaitSet waitset;
-
   // Every agent and recorder matched on every topic, so nothing written from
   // now on can be lost to discovery.
   bool discovered(unsigned vehicles, unsigned recorders) const {
@@ -55,6 +51,23 @@ struct EmulatorApp::Dds {
     }
     return link_writer.matched() >= recorders && status_writer.matched() >= recorders;
   }
+
+  wire::Participant participant;
+  wire::Topic<platoon_wire_Bsm> bsm_topic;
+  wire::Reader<platoon_wire_Bsm> bsm_reader;
+  wire::Topic<platoon_wire_LinkEventBatch> link_topic;
+  wire::Writer<platoon_wire_LinkEventBatch> link_writer;
+  wire::Topic<platoon_wire_RunStatus> status_topic;
+  wire::Writer<platoon_wire_RunStatus> status_writer;
+  wire::Topic<platoon_wire_ProfileCommand> command_topic;
+  wire::Reader<platoon_wire_ProfileCommand> command_reader;
+  wire::Topic<platoon_wire_ProfileCommand> retained_topic;
+  wire::Reader<platoon_wire_ProfileCommand> retained_reader;
+  wire::Topic<platoon_wire_ProfileAck> ack_topic;
+  wire::Writer<platoon_wire_ProfileAck> ack_writer;
+  std::vector<wire::Topic<platoon_wire_RxFrame>> rx_topics;
+  std::vector<wire::Writer<platoon_wire_RxFrame>> rx_writers;
+  wire::WaitSet waitset;
 };
 
 namespace {
@@ -72,8 +85,133 @@ platoon_wire_RunStatus make_status(platoon_wire_RunPhase phase, std::uint32_t st
       phase, step, c.tx, c.delivered, c.erased, c.unmodeled, c.deadline_misses};
 }
 
-// Every agent and recorder matched on every topic, so nothing written from
-// now on can be lost to discovery.
+// The agents' Bsms by sender and sequence number, until their step is run.
+class BsmCollector {
+ public:
+  explicit BsmCollector(unsigned vehicles) : pending_(vehicles) {}
+
+  void add(const platoon_wire_Bsm& bsm, std::uint32_t current_step) {
+    if (bsm.sender >= pending_.size()) {
+      ++unknown_senders_;
+    } else if (bsm.seq < current_step) {
+      ++late_;  // already accounted for as a deadline miss
+    } else {
+      pending_[bsm.sender].insert_or_assign(bsm.seq, dds::from_wire(bsm));
+    }
+  }
+  // Every sender has its Bsm(k) or is already past step k (then Bsm(k) will
+  // never come: it is missing, not late).
+  bool complete(std::uint32_t k) const {
+    return std::all_of(pending_.begin(), pending_.end(), [k](const auto& by_seq) {
+      return by_seq.contains(k) || (!by_seq.empty() && by_seq.rbegin()->first > k);
+    });
+  }
+  bool every_sender_seen() const {
+    return std::none_of(pending_.begin(), pending_.end(), [](const auto& m) { return m.empty(); });
+  }
+  // The step a restarted emulator starts at: the earliest step an agent waits in.
+  std::uint32_t earliest_latest_seq() const {
+    std::uint32_t k = UINT32_MAX;
+    for (const auto& by_seq : pending_) k = std::min(k, by_seq.rbegin()->first);
+    return k;
+  }
+  void take(std::uint32_t k, std::vector<std::optional<core::BsmInfo>>& out) {
+    for (std::size_t i = 0; i < pending_.size(); ++i) {
+      auto it = pending_[i].find(k);
+      if (it == pending_[i].end()) {
+        out[i].reset();
+      } else {
+        out[i] = it->second;
+        pending_[i].erase(it);
+      }
+    }
+  }
+  void log_missing(std::uint32_t k) const {
+    for (std::size_t i = 0; i < pending_.size(); ++i) {
+      if (!pending_[i].contains(k)) spdlog::error("  vehicle {}", i);
+    }
+  }
+  std::uint64_t late() const { return late_; }
+  std::uint64_t unknown_senders() const { return unknown_senders_; }
+
+ private:
+  std::vector<std::map<std::uint32_t, core::BsmInfo>> pending_;
+  std::uint64_t late_ = 0, unknown_senders_ = 0;
+};
+
+// Loss profiles injected at runtime: validated, applied at the next step
+// boundary, acknowledged. Each command id is handled once.
+class ProfileControl {
+ public:
+  using CommandReader = wire::Reader<platoon_wire_ProfileCommand>;
+  ProfileControl(CommandReader& retained, CommandReader& commands,
+                 wire::Writer<platoon_wire_ProfileAck>& acks, const core::Scenario& scenario,
+                 core::ChannelWorld& world)
+      : retained_(retained), commands_(commands), acks_(acks), scenario_(scenario), world_(world) {}
+
+  void at_step_boundary(std::uint32_t k) {
+    // Retained commands (accepted before a restart) first, in their order.
+    retained_.take_each([&](const platoon_wire_ProfileCommand& c) { handle(c, k, true); });
+    commands_.take_each([&](const platoon_wire_ProfileCommand& c) { handle(c, k, false); });
+  }
+
+ private:
+  void handle(const platoon_wire_ProfileCommand& command, std::uint32_t k, bool retained) {
+    const std::string id = command.command_id != nullptr ? command.command_id : "";
+    if (handled_.contains(id)) return;
+    core::SwitchResult result;
+    result.effective_step = k;
+    const core::ProfileTarget target = dds::target_of(command);
+    try {
+      const std::string bytes(reinterpret_cast<const char*>(command.payload._buffer),
+                              command.payload._length);
+      const core::ProfileFormat format = command.format == platoon_wire_FORMAT_LOSS_PROFILE
+                                             ? core::ProfileFormat::LossProfile
+                                             : core::ProfileFormat::Channel;
+      const core::ChannelUpdate update =
+          core::parse_channel_update(format, bytes, "profile " + id, scenario_);
+      result = world_.apply_profile(target, update, k);
+    } catch (const core::ConfigError& e) {
+      result.reason = e.what();
+    }
+    handled_.emplace(id, result);
+    if (result.accepted) {
+      spdlog::info("profile {}{} accepted: {} ({} links) from step {}, profile id {}", id,
+                   retained ? " (restored)" : "", core::to_string(target), result.links, k,
+                   result.profile_id);
+    } else {
+      spdlog::warn("profile {} rejected: {}", id, result.reason);
+    }
+    platoon_wire_ProfileAck ack{};
+    ack.command_id = const_cast<char*>(id.c_str());
+    ack.accepted = result.accepted;
+    ack.effective_step = k;
+    ack.profile_id = result.profile_id;
+    ack.links = static_cast<uint32_t>(result.links);
+    ack.reason = const_cast<char*>(result.reason.c_str());
+    if (acks_.write(ack) < 0) spdlog::error("profile {}: could not send the ack", id);
+  }
+
+  CommandReader& retained_;
+  CommandReader& commands_;
+  wire::Writer<platoon_wire_ProfileAck>& acks_;
+  const core::Scenario& scenario_;
+  core::ChannelWorld& world_;
+  std::map<std::string, core::SwitchResult> handled_;
+};
+
+platoon_wire_LinkEventBatch batch_of(std::uint32_t k, const std::vector<core::LinkRow>& rows,
+                                     std::vector<platoon_wire_LinkEvent>& storage) {
+  storage.clear();
+  for (const core::LinkRow& row : rows) storage.push_back(dds::to_wire(row));
+  platoon_wire_LinkEventBatch batch{};
+  batch.step = k;
+  batch.events._buffer = storage.data();
+  batch.events._length = static_cast<uint32_t>(storage.size());
+  batch.events._maximum = batch.events._length;
+  batch.events._release = false;
+  return batch;
+}
 
 }  // namespace
 
@@ -88,7 +226,12 @@ int EmulatorApp::run() {
   Dds d(config_, n);
 
   const auto discovery_deadline = Clock::now() + config_.discovery_timeout;
-  while (!d.discovered(n, config_.expect_recorders)) {
+  BsmCollector collector(n);
+  auto take_bsms = [&](std::uint32_t k) {
+    return d.bsm_reader.take_each([&](const platoon_wire_Bsm& bsm) { collector.add(bsm, k); });
+  };
+  while (!d.discovered(n, config_.expect_recorders) ||
+         (config_.resume && (take_bsms(0) >= 0) && !collector.every_sender_seen())) {
     if (int sig = dds::stop_signal()) return 128 + sig;
     if (Clock::now() > discovery_deadline) {
       spdlog::error("discovery timed out after {} ms: {} of {} agents' Bsm writers matched",
@@ -97,38 +240,29 @@ int EmulatorApp::run() {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  spdlog::info("{}: {} vehicles, {} steps, {} clock, channel {}, seed {}", scenario_.name, n, steps,
-               core::to_string(scenario_.clock), core::model_name(scenario_.channel),
-               scenario_.seed);
+  const std::uint32_t first_step = config_.resume ? collector.earliest_latest_seq() : 0;
+  spdlog::info("{}: {} vehicles, steps {}..{}, {} clock, channel {}, seed {}", scenario_.name, n,
+               first_step, steps, core::to_string(scenario_.clock),
+               core::model_name(scenario_.channel), scenario_.seed);
 
   core::ChannelWorld world(scenario_);
+  ProfileControl control(d.retained_reader, d.command_reader, d.ack_writer, scenario_, world);
   const bool realtime = scenario_.clock == core::Clock::Realtime;
   const auto step_period =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(scenario_.step_s));
   const auto start = Clock::now();
 
-  std::vector<std::map<std::uint32_t, core::BsmInfo>> pending(n);
   std::vector<std::optional<core::BsmInfo>> bsms(n);
   std::vector<platoon_wire_DeliveredBsm> delivered_storage;
   std::vector<platoon_wire_LinkEvent> event_storage;
-  std::uint64_t late_bsms = 0, unknown_senders = 0, write_errors = 0;
+  std::uint64_t write_errors = 0;
 
-  for (std::uint32_t k = 0; k < steps; ++k) {
-    const auto tick = start + step_period * (k + 1);
+  for (std::uint32_t k = first_step; k < steps; ++k) {
+    const auto tick = start + step_period * (k - first_step + 1);
     auto last_progress = Clock::now();
     for (;;) {
-      d.bsm_reader.take_each([&](const platoon_wire_Bsm& bsm) {
-        if (bsm.sender >= n) {
-          ++unknown_senders;
-        } else if (bsm.seq < k) {
-          ++late_bsms;  // already accounted for as a deadline miss
-        } else {
-          pending[bsm.sender].insert_or_assign(bsm.seq, dds::from_wire(bsm));
-        }
-        last_progress = Clock::now();
-      });
-      bool complete = true;
-      for (unsigned i = 0; i < n && complete; ++i) complete = pending[i].contains(k);
+      if (take_bsms(k) > 0) last_progress = Clock::now();
+      const bool complete = collector.complete(k);
       if (int sig = dds::stop_signal()) return 128 + sig;
       const auto now = Clock::now();
       if (realtime) {
@@ -145,42 +279,27 @@ int EmulatorApp::run() {
         if (now - last_progress > config_.stall_timeout) {
           spdlog::error("step {}: no Bsm for {} ms; missing from vehicles:", k,
                         config_.stall_timeout.count());
-          for (unsigned i = 0; i < n; ++i) {
-            if (!pending[i].contains(k)) spdlog::error("  vehicle {}", i);
-          }
+          collector.log_missing(k);
           d.status_writer.write(make_status(platoon_wire_PHASE_ABORTED, k, world.counters()));
           return 3;
         }
         d.waitset.wait(std::chrono::milliseconds(100));
       }
     }
-    for (unsigned i = 0; i < n; ++i) {
-      auto it = pending[i].find(k);
-      if (it == pending[i].end()) {
-        bsms[i].reset();
-      } else {
-        bsms[i] = it->second;
-        pending[i].erase(it);
-      }
-    }
+    collector.take(k, bsms);
+    control.at_step_boundary(k);
 
     const core::WorldStep out = world.step(k, bsms);
     for (unsigned i = 0; i < n; ++i) {
-      const platoon_wire_RxFrame frame =
-          dds::to_wire(i, out.frames[i], scenario_.step_s, delivered_storage);
-      if (d.rx_writers[i].write(frame) < 0) ++write_errors;
+      if (d.rx_writers[i].write(
+              dds::to_wire(i, out.frames[i], scenario_.step_s, delivered_storage)) < 0) {
+        ++write_errors;
+      }
     }
-    event_storage.clear();
-    for (const core::LinkRow& row : out.events) event_storage.push_back(dds::to_wire(row));
-    platoon_wire_LinkEventBatch batch{};
-    batch.step = k;
-    batch.events._buffer = event_storage.data();
-    batch.events._length = static_cast<uint32_t>(event_storage.size());
-    batch.events._maximum = batch.events._length;
-    batch.events._release = false;
-    if (d.link_writer.write(batch) < 0) ++write_errors;
-    if (k % 10 == 9)
+    if (d.link_writer.write(batch_of(k, out.events, event_storage)) < 0) ++write_errors;
+    if (k % 10 == 9) {
       d.status_writer.write(make_status(platoon_wire_PHASE_RUNNING, k, world.counters()));
+    }
   }
 
   const core::ChannelCounters& c = world.counters();
@@ -189,11 +308,12 @@ int EmulatorApp::run() {
   for (auto& writer : d.rx_writers) writer.wait_for_acks(DDS_SECS(10));
   d.link_writer.wait_for_acks(DDS_SECS(10));
   d.status_writer.wait_for_acks(DDS_SECS(10));
+  d.ack_writer.wait_for_acks(DDS_SECS(2));
   spdlog::info(
       "finished: tx {} delivered {} erased {} unmodeled {} deadline misses {} late {} "
       "unknown senders {} write errors {}",
-      c.tx, c.delivered, c.erased, c.unmodeled, c.deadline_misses, late_bsms, unknown_senders,
-      write_errors);
+      c.tx, c.delivered, c.erased, c.unmodeled, c.deadline_misses, collector.late(),
+      collector.unknown_senders(), write_errors);
   return write_errors == 0 ? 0 : 4;
 }
 

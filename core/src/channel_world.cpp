@@ -1,5 +1,6 @@
 #include "platoon/core/channel_world.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace platoon::core {
@@ -17,10 +18,38 @@ BsmInfo carried_forward(const BsmInfo& last, std::uint32_t step, double step_s) 
   return now;
 }
 
+// Link processes created by a profile switch get streams of their own,
+// derived from the run's seed and the switch, so a run stays reproducible.
+std::uint64_t switch_seed(std::uint64_t seed, std::uint32_t profile_id) {
+  return seed ^ (0x9E3779B97F4A7C15ULL * (static_cast<std::uint64_t>(profile_id) + 1));
+}
+
+bool targeted(const ProfileTarget& t, LinkId link, double distance_m) {
+  switch (t.scope) {
+    case ProfileTarget::Scope::All:
+      return true;
+    case ProfileTarget::Scope::Link:
+      return link.sender == t.sender && link.receiver == t.receiver;
+    case ProfileTarget::Scope::Sender:
+      return link.sender == t.sender;
+    case ProfileTarget::Scope::Receiver:
+      return link.receiver == t.receiver;
+    case ProfileTarget::Scope::Distance:
+      return distance_m >= t.min_m && distance_m <= t.max_m;
+  }
+  return false;
+}
+
 }  // namespace
 
 ChannelWorld::ChannelWorld(const Scenario& scenario)
-    : scenario_(&scenario), links_(scenario.links()), last_known_(scenario.vehicles) {
+    : scenario_(&scenario),
+      links_(scenario.links()),
+      link_model_(links_.size(), &scenario.channel),
+      link_profile_(links_.size(), 0),
+      last_known_(scenario.vehicles),
+      cc_(scenario.congestion_control),
+      schedulers_(scenario.vehicles, TransmitScheduler(scenario.step_s * 1e3)) {
   models_.reserve(links_.size());
   for (const LinkId& link : links_) {
     models_.push_back(make_link_model(scenario.channel, link, scenario.seed));
@@ -29,9 +58,87 @@ ChannelWorld::ChannelWorld(const Scenario& scenario)
     const PlantState initial = scenario.initial_state(i);
     last_known_[i] = BsmInfo{i, 0, initial.x_m, initial.v_mps, initial.a_mps2};
   }
+  last_distance_.reserve(links_.size());
+  for (const LinkId& link : links_) {
+    last_distance_.push_back(
+        std::abs(last_known_[link.sender]->x_m - last_known_[link.receiver]->x_m));
+  }
+}
+
+SwitchResult ChannelWorld::apply_profile(const ProfileTarget& target, const ChannelUpdate& update,
+                                         std::uint32_t k) {
+  SwitchResult result;
+  result.effective_step = k;
+  if (auto error = target_error(target, *scenario_)) {
+    result.reason = *error;
+    return result;
+  }
+  std::vector<std::size_t> chosen;
+  for (std::size_t l = 0; l < links_.size(); ++l) {
+    if (targeted(target, links_[l], last_distance_[l])) chosen.push_back(l);
+  }
+  if (chosen.empty()) {
+    result.reason = "no comm link matches " + to_string(target) + " now";
+    return result;
+  }
+  if (std::holds_alternative<TraceReplayModel>(update.model)) {
+    const auto& trace = std::get<TraceReplayModel>(update.model);
+    for (std::size_t l : chosen) {
+      if (!trace.outcomes.contains(links_[l])) {
+        result.reason = "the trace has no link " + std::to_string(links_[l].sender) + "->" +
+                        std::to_string(links_[l].receiver);
+        return result;
+      }
+    }
+  }
+  // IPG tables already contain congestion control: refuse any state in which
+  // CC would run on top of an IPG link.
+  const CongestionControl& cc = update.congestion_control ? *update.congestion_control : cc_;
+  if (cc.enabled) {
+    const bool new_is_ipg = std::holds_alternative<IpgMarkovModel>(update.model);
+    for (std::size_t l = 0; l < links_.size(); ++l) {
+      const bool switched = std::find(chosen.begin(), chosen.end(), l) != chosen.end();
+      if (switched ? new_is_ipg : std::holds_alternative<IpgMarkovModel>(*link_model_[l])) {
+        result.reason = "congestion control cannot run with an IPG Markov profile (link " +
+                        std::to_string(links_[l].sender) + "->" +
+                        std::to_string(links_[l].receiver) + "): IPG tables already contain it";
+        return result;
+      }
+    }
+  }
+
+  result.accepted = true;
+  result.profile_id = next_profile_id_++;
+  result.links = chosen.size();
+  injected_models_.push_back(update.model);
+  const ChannelModel* model = &injected_models_.back();
+  const std::uint64_t seed = switch_seed(scenario_->seed, result.profile_id);
+  for (std::size_t l : chosen) {
+    link_model_[l] = model;
+    link_profile_[l] = result.profile_id;
+    models_[l] = make_link_model(*model, links_[l], seed);
+  }
+  if (update.congestion_control) cc_ = *update.congestion_control;
+  return result;
+}
+
+void ChannelWorld::apply_schedule(std::uint32_t k) {
+  const double step_s = scenario_->step_s;
+  const auto step_of = [&](double t) {
+    return static_cast<std::uint32_t>(std::llround(t / step_s));
+  };
+  for (const ScheduledProfile& entry : scenario_->schedule) {
+    if (step_of(entry.from_s) == k) apply_profile(entry.target, entry.update, k);
+    if (entry.until_s > 0.0 && step_of(entry.until_s) == k) {
+      // Back to the scenario's own channel (and its CC settings).
+      apply_profile(entry.target, ChannelUpdate{scenario_->channel, scenario_->congestion_control},
+                    k);
+    }
+  }
 }
 
 WorldStep ChannelWorld::step(std::uint32_t k, std::span<const std::optional<BsmInfo>> bsms) {
+  apply_schedule(k);
   const unsigned n = scenario_->vehicles;
   std::vector<BsmInfo> truth(n);
   for (unsigned i = 0; i < n; ++i) {
@@ -42,6 +149,15 @@ WorldStep ChannelWorld::step(std::uint32_t k, std::span<const std::optional<BsmI
       truth[i] = carried_forward(*last_known_[i], k, scenario_->step_s);
       ++counters_.deadline_misses;
     }
+  }
+  for (unsigned i = 0; i < n; ++i) {
+    unsigned in_range = 0;
+    if (cc_.enabled) {
+      for (unsigned j = 0; j < n; ++j) {
+        if (j != i && std::abs(truth[j].x_m - truth[i].x_m) <= cc_.range_m) ++in_range;
+      }
+    }
+    schedulers_[i].update(in_range, cc_);
   }
 
   WorldStep out;
@@ -58,10 +174,12 @@ WorldStep ChannelWorld::step(std::uint32_t k, std::span<const std::optional<BsmI
   for (std::size_t l = 0; l < links_.size(); ++l) {
     const LinkId link = links_[l];
     const double distance = std::abs(truth[link.sender].x_m - truth[link.receiver].x_m);
+    last_distance_[l] = distance;
     // The radio process advances every step whether or not the BSM made it to
-    // the emulator, so a deadline miss never shifts the channel realisation.
+    // the emulator or was scheduled, so neither shifts the channel realisation.
     const LinkDecision decision = models_[l]->step(k, distance);
-    const bool transmitted = link.sender < bsms.size() && bsms[link.sender].has_value();
+    const bool arrived = link.sender < bsms.size() && bsms[link.sender].has_value();
+    const TransmitScheduler& sender = schedulers_[link.sender];
     LinkRow row{k,
                 link.sender,
                 link.receiver,
@@ -69,12 +187,18 @@ WorldStep ChannelWorld::step(std::uint32_t k, std::span<const std::optional<BsmI
                 LinkOutcome::Delivered,
                 LossReason::None,
                 decision.ipg_state,
-                distance};
+                distance,
+                static_cast<std::uint16_t>(std::lround(sender.itt_ms())),
+                link_profile_[l]};
     ++counters_.tx;
-    if (!transmitted) {
+    if (!arrived) {
       row.outcome = LinkOutcome::Unmodeled;
       row.reason = LossReason::DeadlineMiss;
       ++counters_.unmodeled;
+    } else if (!sender.transmits()) {
+      row.outcome = LinkOutcome::Erased;
+      row.reason = LossReason::NotScheduled;
+      ++counters_.erased;
     } else if (decision.delivered) {
       out.frames[link.receiver].delivered.push_back(truth[link.sender]);
       ++counters_.delivered;

@@ -20,10 +20,12 @@ namespace platoon::core {
 namespace {
 
 constexpr const char* kStatesHeader = "step,vehicle,x,v,a,u";
-constexpr const char* kLinksHeader = "step,sender,receiver,seq,outcome,reason,ipg_state,distance_m";
+constexpr const char* kLinksHeader =
+    "step,sender,receiver,seq,outcome,reason,ipg_state,distance_m,itt_ms,profile";
 constexpr std::string_view kStateColumns[] = {"step", "vehicle", "x", "v", "a", "u"};
 constexpr std::string_view kLinkColumns[] = {"step",    "sender", "receiver",  "seq",
-                                             "outcome", "reason", "ipg_state", "distance_m"};
+                                             "outcome", "reason", "ipg_state", "distance_m",
+                                             "itt_ms",  "profile"};
 
 constexpr LinkOutcome kOutcomes[] = {LinkOutcome::Delivered, LinkOutcome::Erased,
                                      LinkOutcome::Unmodeled};
@@ -166,9 +168,10 @@ std::string format_state_row(const StateRow& row) {
 }
 
 std::string format_link_row(const LinkRow& row) {
-  return fmt::format("{},{},{},{},{},{},{},{:.6f}", row.step, row.sender, row.receiver, row.seq,
-                     to_string(row.outcome), to_string(row.reason),
-                     static_cast<unsigned>(row.ipg_state), row.distance_m);
+  return fmt::format("{},{},{},{},{},{},{},{:.6f},{},{}", row.step, row.sender, row.receiver,
+                     row.seq, to_string(row.outcome), to_string(row.reason),
+                     static_cast<unsigned>(row.ipg_state), row.distance_m, row.itt_ms,
+                     row.profile_id);
 }
 
 void write_states_csv(const std::filesystem::path& file, std::vector<StateRow> rows) {
@@ -215,6 +218,8 @@ std::vector<LinkRow> read_links_csv(const std::filesystem::path& file) {
     row.reason = p.enum_field(5, kReasons);
     row.ipg_state = p.unsigned_field<std::uint8_t>(6);
     row.distance_m = p.double_field(7);
+    row.itt_ms = p.unsigned_field<std::uint16_t>(8);
+    row.profile_id = p.unsigned_field<std::uint32_t>(9);
     return row;
   });
 }

@@ -4,6 +4,7 @@
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -279,6 +280,87 @@ ChannelModel convert_channel(const cfg::Channel& in, const Context& ctx,
            "no model set (one of ideal, iid, gilbert_elliott, ipg_markov, trace_replay)");
 }
 
+CongestionControl convert_congestion_control(const cfg::CongestionControl& in, const Context& ctx) {
+  const std::string f = "channel.congestion_control.";
+  CongestionControl cc;
+  cc.enabled = in.enabled();
+  cc.background_density_veh_per_m = in.background_density_veh_per_m();
+  ctx.non_negative(f + "background_density_veh_per_m", cc.background_density_veh_per_m);
+  if (in.has_range_m()) cc.range_m = in.range_m();
+  ctx.positive(f + "range_m", cc.range_m);
+  if (in.has_target_b()) cc.target_b = in.target_b();
+  ctx.positive(f + "target_b", cc.target_b);
+  if (in.has_lambda()) cc.lambda = in.lambda();
+  if (!(cc.lambda > 0.0 && cc.lambda <= 1.0))
+    ctx.fail(f + "lambda", fmt::format("must be in (0, 1], got {}", cc.lambda));
+  if (in.has_max_itt_ms()) cc.max_itt_ms = in.max_itt_ms();
+  if (!std::isfinite(cc.max_itt_ms) || cc.max_itt_ms < 100.0)
+    ctx.fail(f + "max_itt_ms", fmt::format("must be finite and >= 100, got {}", cc.max_itt_ms));
+  return cc;
+}
+
+// IPG tables were measured with (or without) CC: applying the rate control on
+// top would count it twice.
+void check_cc_compatible(const ChannelModel& model, const CongestionControl& cc,
+                         const Context& ctx) {
+  if (cc.enabled && std::holds_alternative<IpgMarkovModel>(model))
+    ctx.fail("channel.congestion_control.enabled",
+             "IPG Markov profiles already contain congestion control (use a CC profile); "
+             "the rate control applies to iid, gilbert_elliott and ideal");
+}
+
+ProfileTarget convert_target(const cfg::ProfileTarget& in, const Context& ctx,
+                             const Scenario& scenario) {
+  ProfileTarget t;
+  switch (in.scope_case()) {
+    case cfg::ProfileTarget::kLink:
+      t.scope = ProfileTarget::Scope::Link;
+      t.sender = in.link().sender();
+      t.receiver = in.link().receiver();
+      break;
+    case cfg::ProfileTarget::kSender:
+      t.scope = ProfileTarget::Scope::Sender;
+      t.sender = in.sender();
+      break;
+    case cfg::ProfileTarget::kReceiver:
+      t.scope = ProfileTarget::Scope::Receiver;
+      t.receiver = in.receiver();
+      break;
+    case cfg::ProfileTarget::kDistance:
+      t.scope = ProfileTarget::Scope::Distance;
+      t.min_m = in.distance().min_m();
+      t.max_m = in.distance().max_m();
+      break;
+    case cfg::ProfileTarget::SCOPE_NOT_SET:
+      break;
+  }
+  if (auto error = target_error(t, scenario)) ctx.fail("target", *error);
+  return t;
+}
+
+ScheduledProfile convert_schedule_entry(const cfg::ScheduledProfile& in, const Context& ctx,
+                                        const fs::path& file, const Scenario& scenario) {
+  ScheduledProfile out;
+  out.from_s = in.from_s();
+  ctx.non_negative("from_s", out.from_s);
+  if (!(out.from_s < scenario.duration_s))
+    ctx.fail("from_s", fmt::format("{} s is not before the end of the run ({} s)", out.from_s,
+                                   scenario.duration_s));
+  out.until_s = in.until_s();
+  ctx.non_negative("until_s", out.until_s);
+  if (out.until_s != 0.0 && !(out.until_s > out.from_s))
+    ctx.fail("until_s", fmt::format("must be 0 (until the end) or after from_s ({} s), got {}",
+                                    out.from_s, out.until_s));
+  out.target = convert_target(in.target(), ctx, scenario);
+  out.update.model = convert_channel(in.channel(), ctx, file, scenario);
+  if (in.channel().has_congestion_control())
+    out.update.congestion_control =
+        convert_congestion_control(in.channel().congestion_control(), ctx);
+  check_cc_compatible(out.update.model,
+                      out.update.congestion_control.value_or(scenario.congestion_control), ctx);
+  return out;
+}
+
 }  // namespace
 
 ConfigError::ConfigError(std::string file, std::string field, std::string reason)
@@ -421,7 +503,107 @@ Scenario parse_scenario(const std::string& text, const fs::path& file) {
 
   // Last: the trace replay check needs the links and the number of steps.
   s.channel = convert_channel(in.channel(), ctx, file, s);
+  s.congestion_control = convert_congestion_control(in.channel().congestion_control(), ctx);
+  check_cc_compatible(s.channel, s.congestion_control, ctx);
+  for (int i = 0; i < in.schedule_size(); ++i) {
+    s.schedule.push_back(convert_schedule_entry(
+        in.schedule(i), Context{ctx.file, fmt::format("schedule[{}].", i)}, file, s));
+  }
   return s;
+}
+
+ChannelUpdate parse_channel_update(ProfileFormat format, const std::string& bytes,
+                                   const std::string& source, const Scenario& scenario) {
+  const Context ctx{source, ""};
+  cfg::Channel channel;
+  if (format == ProfileFormat::LossProfile) {
+    if (!channel.mutable_ipg_markov()->mutable_profile()->ParseFromString(bytes))
+      ctx.fail("payload", "not a binary LossProfile message");
+  } else if (!channel.ParseFromString(bytes)) {
+    ctx.fail("payload", "not a binary Channel message");
+  }
+  if (channel.model_case() == cfg::Channel::kTraceReplay)
+    ctx.fail("channel.trace_replay", "a trace cannot be injected at runtime");
+  ChannelUpdate update;
+  update.model = convert_channel(channel, ctx, fs::path(scenario.source_file), scenario);
+  if (channel.has_congestion_control())
+    update.congestion_control = convert_congestion_control(channel.congestion_control(), ctx);
+  if (update.congestion_control) check_cc_compatible(update.model, *update.congestion_control, ctx);
+  return update;
+}
+
+std::pair<ProfileFormat, std::string> encode_profile_file(const fs::path& file) {
+  const std::string text = read_text(file);
+  std::string as_profile, as_channel;
+  try {
+    return {ProfileFormat::LossProfile,
+            parse_text<cfg::LossProfile>(text, file.string()).SerializeAsString()};
+  } catch (const ConfigError& e) {
+    as_profile = e.field() + ": " + e.reason();
+  }
+  try {
+    return {ProfileFormat::Channel,
+            parse_text<cfg::Channel>(text, file.string()).SerializeAsString()};
+  } catch (const ConfigError& e) {
+    as_channel = e.field() + ": " + e.reason();
+  }
+  throw ConfigError(file.string(), "",
+                    fmt::format("neither a LossProfile (as in profiles/: {}) nor a Channel ({})",
+                                as_profile, as_channel));
+}
+
+std::optional<std::string> target_error(const ProfileTarget& t, const Scenario& scenario) {
+  const std::vector<LinkId> links = scenario.links();
+  const unsigned n = scenario.vehicles;
+  const auto outside = [&](unsigned id) {
+    return fmt::format("vehicle {} is not in this platoon of {}", id, n);
+  };
+  switch (t.scope) {
+    case ProfileTarget::Scope::All:
+      if (links.empty()) return std::string("this platoon has no comm links");
+      return std::nullopt;
+    case ProfileTarget::Scope::Link:
+      if (t.sender >= n) return outside(t.sender);
+      if (t.receiver >= n) return outside(t.receiver);
+      if (std::find(links.begin(), links.end(), LinkId{t.sender, t.receiver}) == links.end())
+        return fmt::format("{}->{} is not a comm link of this {} platoon", t.sender, t.receiver,
+                           to_string(scenario.controller.topology));
+      return std::nullopt;
+    case ProfileTarget::Scope::Sender:
+      if (t.sender >= n) return outside(t.sender);
+      if (std::none_of(links.begin(), links.end(),
+                       [&](const LinkId& l) { return l.sender == t.sender; }))
+        return fmt::format("vehicle {} sends on no comm link", t.sender);
+      return std::nullopt;
+    case ProfileTarget::Scope::Receiver:
+      if (t.receiver >= n) return outside(t.receiver);
+      if (std::none_of(links.begin(), links.end(),
+                       [&](const LinkId& l) { return l.receiver == t.receiver; }))
+        return fmt::format("vehicle {} receives on no comm link", t.receiver);
+      return std::nullopt;
+    case ProfileTarget::Scope::Distance:
+      if (!std::isfinite(t.min_m) || !std::isfinite(t.max_m) || t.min_m < 0.0 || t.max_m < t.min_m)
+        return fmt::format("distance band {}..{} m must be finite with 0 <= min <= max", t.min_m,
+                           t.max_m);
+      return std::nullopt;
+  }
+  return std::string("unknown target scope");
+}
+
+std::string to_string(const ProfileTarget& t) {
+  switch (t.scope) {
+    case ProfileTarget::Scope::All:
+      return "all links";
+    case ProfileTarget::Scope::Link:
+      return fmt::format("link {}->{}", t.sender, t.receiver);
+    case ProfileTarget::Scope::Sender:
+      return fmt::format("links from {}", t.sender);
+    case ProfileTarget::Scope::Receiver:
+      return fmt::format("links to {}", t.receiver);
+    case ProfileTarget::Scope::Distance:
+      return fmt::format("links at {}..{} m", t.min_m, t.max_m);
+  }
+  return "?";
 }
 
 IpgProfile load_profile(const fs::path& file) {

@@ -27,6 +27,9 @@ int run_guarded(const std::function<int()>& body) {
   } catch (const core::ConfigError& e) {
     spdlog::error("{}", e.what());
     return 2;
+  } catch (const std::invalid_argument& e) {  // a malformed option value
+    spdlog::error("{}", e.what());
+    return 2;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 1;

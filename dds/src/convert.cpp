@@ -75,6 +75,8 @@ platoon_wire_LinkEvent to_wire(const core::LinkRow& row) {
   event.reason = static_cast<platoon_wire_LossReason>(row.reason);
   event.ipg_state = row.ipg_state;
   event.distance_m = row.distance_m;
+  event.itt_ms = row.itt_ms;
+  event.profile_id = row.profile_id;
   return event;
 }
 
@@ -86,7 +88,59 @@ core::LinkRow from_wire(const platoon_wire_LinkEvent& event) {
                        static_cast<core::LinkOutcome>(event.outcome),
                        static_cast<core::LossReason>(event.reason),
                        event.ipg_state,
-                       event.distance_m};
+                       event.distance_m,
+                       event.itt_ms,
+                       event.profile_id};
+}
+
+core::ProfileTarget target_of(const platoon_wire_ProfileCommand& command) {
+  core::ProfileTarget t;
+  switch (command.scope) {
+    case platoon_wire_TARGET_ALL:
+      t.scope = core::ProfileTarget::Scope::All;
+      break;
+    case platoon_wire_TARGET_LINK:
+      t.scope = core::ProfileTarget::Scope::Link;
+      break;
+    case platoon_wire_TARGET_SENDER:
+      t.scope = core::ProfileTarget::Scope::Sender;
+      break;
+    case platoon_wire_TARGET_RECEIVER:
+      t.scope = core::ProfileTarget::Scope::Receiver;
+      break;
+    case platoon_wire_TARGET_DISTANCE:
+      t.scope = core::ProfileTarget::Scope::Distance;
+      break;
+  }
+  t.sender = command.sender;
+  t.receiver = command.receiver;
+  t.min_m = command.min_distance_m;
+  t.max_m = command.max_distance_m;
+  return t;
+}
+
+void set_target(platoon_wire_ProfileCommand& command, const core::ProfileTarget& t) {
+  switch (t.scope) {
+    case core::ProfileTarget::Scope::All:
+      command.scope = platoon_wire_TARGET_ALL;
+      break;
+    case core::ProfileTarget::Scope::Link:
+      command.scope = platoon_wire_TARGET_LINK;
+      break;
+    case core::ProfileTarget::Scope::Sender:
+      command.scope = platoon_wire_TARGET_SENDER;
+      break;
+    case core::ProfileTarget::Scope::Receiver:
+      command.scope = platoon_wire_TARGET_RECEIVER;
+      break;
+    case core::ProfileTarget::Scope::Distance:
+      command.scope = platoon_wire_TARGET_DISTANCE;
+      break;
+  }
+  command.sender = static_cast<uint16_t>(t.sender);
+  command.receiver = static_cast<uint16_t>(t.receiver);
+  command.min_distance_m = t.min_m;
+  command.max_distance_m = t.max_m;
 }
 
 platoon_wire_VehicleState to_wire(const core::StateRow& row) {

@@ -50,4 +50,10 @@ Qos Qos::latest_state() {
   return q;
 }
 
+Qos Qos::durable_commands() {
+  Qos q;
+  q.reliable().keep_all().transient_local();
+  return q;
+}
+
 }  // namespace platoon::dds

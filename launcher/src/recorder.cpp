@@ -1,5 +1,8 @@
 #include "platoon/launcher/recorder.hpp"
 
+#include <algorithm>
+#include <set>
+
 #include "platoon/dds/convert.hpp"
 #include "platoon/dds/wire.hpp"
 
@@ -16,10 +19,18 @@ struct Recorder::Dds {
         link_reader(participant, link_topic, wire::Qos::lossless()),
         status_topic(participant, wire::topic::kRunStatus),
         status_reader(participant, status_topic, wire::Qos::latest_state()),
+        command_topic(participant, wire::topic::kProfileCommand),
+        command_reader(participant, command_topic, wire::Qos::durable_commands()),
+        ack_topic(participant, wire::topic::kProfileAck),
+        ack_reader(participant, ack_topic, wire::Qos::durable_commands()),
+        retained_topic(participant, wire::topic::kRetainedProfileCommand),
+        retained_writer(participant, retained_topic, wire::Qos::durable_commands()),
         waitset(participant) {
     waitset.attach(state_reader);
     waitset.attach(link_reader);
     waitset.attach(status_reader);
+    waitset.attach(command_reader);
+    waitset.attach(ack_reader);
   }
   wire::Participant participant;
   wire::Topic<platoon_wire_VehicleState> state_topic;
@@ -28,11 +39,50 @@ struct Recorder::Dds {
   wire::Reader<platoon_wire_LinkEventBatch> link_reader;
   wire::Topic<platoon_wire_RunStatus> status_topic;
   wire::Reader<platoon_wire_RunStatus> status_reader;
+  wire::Topic<platoon_wire_ProfileCommand> command_topic;
+  wire::Reader<platoon_wire_ProfileCommand> command_reader;
+  wire::Topic<platoon_wire_ProfileAck> ack_topic;
+  wire::Reader<platoon_wire_ProfileAck> ack_reader;
+  wire::Topic<platoon_wire_ProfileCommand> retained_topic;
+  wire::Writer<platoon_wire_ProfileCommand> retained_writer;
   wire::WaitSet waitset;
 };
 
+namespace {
+
+// A ProfileCommand whose strings and payload live in the copy itself.
+struct OwnedCommand {
+  explicit OwnedCommand(const platoon_wire_ProfileCommand& c)
+      : wire_(c),
+        id_(c.command_id != nullptr ? c.command_id : ""),
+        payload_(c.payload._buffer, c.payload._buffer + c.payload._length) {}
+  platoon_wire_ProfileCommand sample() {
+    platoon_wire_ProfileCommand out = wire_;
+    out.command_id = id_.data();
+    out.payload._buffer = payload_.data();
+    out.payload._length = out.payload._maximum = static_cast<uint32_t>(payload_.size());
+    out.payload._release = false;
+    return out;
+  }
+
+ private:
+  platoon_wire_ProfileCommand wire_;
+  std::string id_;
+  std::vector<uint8_t> payload_;
+};
+
+}  // namespace
+
+// Commands and acks arrive on different topics, in either order.
+struct Recorder::Commands {
+  std::map<std::string, OwnedCommand> seen;  // by command id
+  std::set<std::string> accepted;
+  std::set<std::string> retained;
+};
+
 Recorder::Recorder(std::uint32_t domain_id, const std::string& dds_config_xml)
-    : dds_(std::make_unique<Dds>(domain_id, dds_config_xml)) {}
+    : dds_(std::make_unique<Dds>(domain_id, dds_config_xml)),
+      commands_(std::make_unique<Commands>()) {}
 
 Recorder::~Recorder() = default;
 
@@ -54,6 +104,31 @@ std::size_t Recorder::poll(std::chrono::milliseconds timeout) {
     status_ = s;
     ++taken;
   });
+  dds_->command_reader.take_each([&](const platoon_wire_ProfileCommand& c) {
+    commands_->seen.try_emplace(c.command_id != nullptr ? c.command_id : "", c);
+    ++taken;
+  });
+  dds_->ack_reader.take_each([&](const platoon_wire_ProfileAck& a) {
+    ProfileSwitch s{a.command_id != nullptr ? a.command_id : "",
+                    a.accepted,
+                    a.effective_step,
+                    a.profile_id,
+                    a.links,
+                    a.reason != nullptr ? a.reason : ""};
+    // A restarted emulator acknowledges the restored commands again.
+    const bool repeat = std::any_of(switches_.begin(), switches_.end(), [&](const auto& e) {
+      return e.command_id == s.command_id && e.accepted == s.accepted;
+    });
+    if (!repeat) switches_.push_back(s);
+    if (s.accepted) commands_->accepted.insert(s.command_id);
+    ++taken;
+  });
+  for (const std::string& id : commands_->accepted) {
+    auto it = commands_->seen.find(id);
+    if (it != commands_->seen.end() && commands_->retained.insert(id).second) {
+      dds_->retained_writer.write(it->second.sample());
+    }
+  }
   return taken;
 }
 

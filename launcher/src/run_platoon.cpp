@@ -99,6 +99,12 @@ int run_platoon(const RunOptions& options) {
       options.domain_id.value_or(1 + static_cast<std::uint32_t>(getpid()) % 200);
 
   Recorder recorder(domain_id, xml);
+  if (options.progress) {
+    std::cerr << fmt::format(
+        "[platoon] {}: {} vehicles on DDS domain {} (inject with: platoon inject PROFILE "
+        "--domain {} --dds-config {})\n",
+        scenario.name, scenario.vehicles, domain_id, domain_id, dds_config_file.string());
+  }
   const auto wall_start = SteadyClock::now();
   std::vector<ChildProcess> children =
       start_children(options, scenario, domain_id, dds_config_file);
@@ -188,7 +194,8 @@ int run_platoon(const RunOptions& options) {
 
   std::vector<core::StateRow> states = recorder.take_states();
   std::vector<core::LinkRow> links = recorder.take_links();
-  const nlohmann::ordered_json summary = make_summary(scenario, states, links, timing);
+  const nlohmann::ordered_json summary =
+      make_summary(scenario, states, links, timing, recorder.profile_switches());
   core::write_states_csv(options.out_dir / "states.csv", std::move(states));
   core::write_links_csv(options.out_dir / "links.csv", std::move(links));
   write_text(options.out_dir / "summary.json", summary.dump(2) + "\n");

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <map>
+
 namespace platoon::launcher {
 
 LinkAccounting account(const std::vector<core::LinkRow>& links) {
@@ -26,7 +29,8 @@ LinkAccounting account(const std::vector<core::LinkRow>& links) {
 nlohmann::ordered_json make_summary(const core::Scenario& scenario,
                                     const std::vector<core::StateRow>& states,
                                     const std::vector<core::LinkRow>& links,
-                                    const RunTiming& timing) {
+                                    const RunTiming& timing,
+                                    const std::vector<ProfileSwitch>& switches) {
   const LinkAccounting a = account(links);
   const core::PlatoonMetrics m =
       core::compute_metrics(states, scenario.vehicles, scenario.desired_gap_m);
@@ -55,6 +59,31 @@ nlohmann::ordered_json make_summary(const core::Scenario& scenario,
   j["max_abs_spacing_error_m"] = m.max_abs_spacing_error_m;
   j["mean_speed_diff_mps"] = m.mean_speed_diff_mps;
   j["mean_accel_diff_mps2"] = m.mean_accel_diff_mps2;
+  j["congestion_control"] = scenario.congestion_control.enabled;
+  // Per-sender inter-transmit time (J2945/1; the step when CC is off).
+  std::map<unsigned, std::vector<double>> itt;
+  for (const core::LinkRow& row : links) {
+    itt[row.sender].push_back(row.itt_ms);
+  }
+  nlohmann::ordered_json itt_json = nlohmann::ordered_json::object();
+  for (const auto& [sender, values] : itt) {
+    double sum = 0.0;
+    for (double v : values) sum += v;
+    itt_json[std::to_string(sender)] = {{"mean", sum / static_cast<double>(values.size())},
+                                        {"min", *std::min_element(values.begin(), values.end())},
+                                        {"max", *std::max_element(values.begin(), values.end())}};
+  }
+  j["itt_ms"] = itt_json;
+  nlohmann::ordered_json switch_json = nlohmann::ordered_json::array();
+  for (const ProfileSwitch& s : switches) {
+    switch_json.push_back({{"command_id", s.command_id},
+                           {"accepted", s.accepted},
+                           {"effective_step", s.effective_step},
+                           {"profile_id", s.profile_id},
+                           {"links", s.links},
+                           {"reason", s.reason}});
+  }
+  j["profile_switches"] = switch_json;
   return j;
 }
 

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <optional>
 #include <thread>
 #include <utility>
 
@@ -28,6 +29,10 @@ struct AgentApp::Dds {
         rx_reader(participant, rx_topic, wire::Qos::lossless()),
         waitset(participant) {
     waitset.attach(rx_reader);
+    if (config.plant == Plant::Can) {
+      feedback_topic.emplace(participant, wire::topic::kVehicleFeedback);
+      feedback_reader.emplace(participant, *feedback_topic, wire::Qos::lossless());
+    }
   }
 
   wire::Participant participant;
@@ -40,6 +45,9 @@ struct AgentApp::Dds {
   wire::Topic<platoon_wire_RxFrame> rx_topic;
   wire::Reader<platoon_wire_RxFrame> rx_reader;
   wire::WaitSet waitset;
+  // Plant::Can only.
+  std::optional<wire::Topic<platoon_wire_VehicleFeedback>> feedback_topic;
+  std::optional<wire::Reader<platoon_wire_VehicleFeedback>> feedback_reader;
 };
 
 AgentApp::AgentApp(AgentConfig config)
@@ -74,6 +82,31 @@ int AgentApp::run() {
 
   core::VehicleLogic vehicle(scenario_, id);
   std::uint64_t refused_frames = 0, write_errors = 0;
+  // HIL: the latest VehicleFeedback of this vehicle replaces the model's
+  // speed and acceleration before each step.
+  std::optional<platoon_wire_VehicleFeedback> feedback;
+  auto last_feedback = Clock::now();
+  auto take_feedback = [&] {
+    d.feedback_reader->take_each([&](const platoon_wire_VehicleFeedback& fb) {
+      if (fb.vehicle == id) feedback = fb;
+    });
+  };
+  if (config_.plant == Plant::Can) {
+    while (!feedback) {
+      if (int sig = dds::stop_signal()) return 128 + sig;
+      if (Clock::now() > discovery_deadline) {
+        spdlog::error("vehicle {}: --plant can but no VehicleFeedback within {} ms", id,
+                      config_.discovery_timeout.count());
+        return 3;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      take_feedback();
+    }
+    last_feedback = Clock::now();
+    vehicle.set_measured(feedback->v_mps, feedback->a_mps2);
+    spdlog::info("vehicle {}: HIL plant, first feedback v={} m/s", id, feedback->v_mps);
+  }
+  std::uint32_t hil_stale = 0;
   auto send_bsm = [&] {
     if (config_.extra_delay.count() > 0) std::this_thread::sleep_for(config_.extra_delay);
     if (d.bsm_writer.write(dds::to_wire(vehicle.current_bsm(), scenario_.step_s)) < 0) {
@@ -82,7 +115,18 @@ int AgentApp::run() {
   };
   send_bsm();
   auto last_frame = Clock::now();
+  std::uint32_t bsm_readers_seen = d.bsm_writer.total_matched();
   while (vehicle.step() < steps) {
+    // A restarted emulator has not seen our current Bsm (volatile QoS): send
+    // it again when a new Bsm reader appears. The dead emulator may still
+    // count as matched until its lease expires, so watch the total count.
+    if (const std::uint32_t seen = d.bsm_writer.total_matched(); seen > bsm_readers_seen) {
+      bsm_readers_seen = seen;
+      spdlog::info("vehicle {}: a new Bsm reader appeared; resending the Bsm of step {}", id,
+                   vehicle.step());
+      send_bsm();
+      last_frame = Clock::now();
+    }
     bool got_frame = false;
     d.rx_reader.take_each([&](const platoon_wire_RxFrame& frame) {
       got_frame = true;
@@ -91,6 +135,13 @@ int AgentApp::run() {
         return;
       }
       const core::RxContent content = dds::from_wire(frame);
+      if (config_.plant == Plant::Can) {
+        const std::uint32_t seq_before = feedback->seq;
+        take_feedback();
+        if (feedback->seq != seq_before) last_feedback = Clock::now();
+        else ++hil_stale;
+        vehicle.set_measured(feedback->v_mps, feedback->a_mps2);
+      }
       const std::uint32_t k = vehicle.step();
       const core::PlantState before = vehicle.state();
       const std::optional<double> u = vehicle.on_frame(content);
@@ -112,6 +163,11 @@ int AgentApp::run() {
     });
     if (got_frame) last_frame = Clock::now();
     if (vehicle.step() >= steps) break;
+    if (config_.plant == Plant::Can && Clock::now() - last_feedback > config_.feedback_timeout) {
+      spdlog::error("vehicle {}: no VehicleFeedback for {} ms at step {}; HIL loop broken", id,
+                    config_.feedback_timeout.count(), vehicle.step());
+      return 5;
+    }
     if (int sig = dds::stop_signal()) return 128 + sig;
     if (Clock::now() - last_frame > config_.frame_timeout) {
       spdlog::error("vehicle {}: no RxFrame for step {} within {} ms; emulator gone?", id,
@@ -124,6 +180,10 @@ int AgentApp::run() {
   d.state_writer.wait_for_acks(DDS_SECS(10));
   d.command_writer.wait_for_acks(DDS_SECS(10));
   d.bsm_writer.wait_for_acks(DDS_SECS(10));
+  if (config_.plant == Plant::Can) {
+    spdlog::info("vehicle {}: HIL plant: last feedback seq {}, {} steps without a new one", id,
+                 feedback->seq, hil_stale);
+  }
   if (refused_frames > 0 || write_errors > 0) {
     spdlog::warn("vehicle {}: {} frames refused, {} write errors", id, refused_frames,
                  write_errors);

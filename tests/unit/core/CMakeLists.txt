@@ -12,4 +12,6 @@ platoon_unit_test(core_tests
     test_scenario.cpp
     test_records.cpp
     test_channel_world.cpp
+    test_congestion_control.cpp
+    test_profile_switch.cpp
   LIBS platoon::core Boost::headers)

@@ -57,18 +57,20 @@ bool same(const StateRow& a, const StateRow& b) {
 bool same(const LinkRow& a, const LinkRow& b) {
   return a.step == b.step && a.sender == b.sender && a.receiver == b.receiver && a.seq == b.seq &&
          a.outcome == b.outcome && a.reason == b.reason && a.ipg_state == b.ipg_state &&
-         a.distance_m == b.distance_m;
+         a.distance_m == b.distance_m && a.itt_ms == b.itt_ms && a.profile_id == b.profile_id;
 }
 
 TEST(RecordsFormat, HeadersAndRows) {
   EXPECT_EQ(states_csv_header(), "step,vehicle,x,v,a,u");
-  EXPECT_EQ(links_csv_header(), "step,sender,receiver,seq,outcome,reason,ipg_state,distance_m");
+  EXPECT_EQ(links_csv_header(),
+            "step,sender,receiver,seq,outcome,reason,ipg_state,distance_m,itt_ms,profile");
   EXPECT_EQ(format_state_row({12, 3, -75.5, 20.0, -0.125, 1.0 / 3.0}),
             "12,3,-75.500000,20.000000,-0.125000,0.333333");
   EXPECT_EQ(format_link_row({7, 0, 2, 7, LinkOutcome::Erased, LossReason::IpgGap, 4, 50.25}),
-            "7,0,2,7,erased,ipg_gap,4,50.250000");
-  EXPECT_EQ(format_link_row({8, 1, 3, 9, LinkOutcome::Unmodeled, LossReason::DeadlineMiss, 0, 1}),
-            "8,1,3,9,unmodeled,deadline_miss,0,1.000000");
+            "7,0,2,7,erased,ipg_gap,4,50.250000,100,0");
+  EXPECT_EQ(
+      format_link_row({8, 1, 3, 9, LinkOutcome::Unmodeled, LossReason::DeadlineMiss, 0, 1, 240, 3}),
+      "8,1,3,9,unmodeled,deadline_miss,0,1.000000,240,3");
   EXPECT_EQ(std::string(to_string(LinkOutcome::Delivered)), "delivered");
 }
 
@@ -101,17 +103,17 @@ TEST_F(Records, LinksRoundTripSorted) {
       {1, 0, 4, 1, LinkOutcome::Erased, LossReason::GeBad, 0, 100.0},
       {0, 1, 3, 0, LinkOutcome::Erased, LossReason::Trace, 0, 50.5},
       {0, 0, 2, 0, LinkOutcome::Unmodeled, LossReason::DdsGap, 0, 50.125},
-      {1, 0, 2, 1, LinkOutcome::Erased, LossReason::NotScheduled, 10, 49.0},
+      {1, 0, 2, 1, LinkOutcome::Erased, LossReason::NotScheduled, 10, 49.0, 160, 2},
   };
   const fs::path file = dir_ / "links.csv";
   write_links_csv(file, rows);
   EXPECT_EQ(slurp(file),
-            "step,sender,receiver,seq,outcome,reason,ipg_state,distance_m\n"
-            "0,0,2,0,unmodeled,dds_gap,0,50.125000\n"
-            "0,1,3,0,erased,trace,0,50.500000\n"
-            "1,0,2,1,erased,not_scheduled,10,49.000000\n"
-            "1,0,4,1,erased,ge_bad,0,100.000000\n"
-            "1,2,4,1,delivered,none,1,50.000000\n");
+            "step,sender,receiver,seq,outcome,reason,ipg_state,distance_m,itt_ms,profile\n"
+            "0,0,2,0,unmodeled,dds_gap,0,50.125000,100,0\n"
+            "0,1,3,0,erased,trace,0,50.500000,100,0\n"
+            "1,0,2,1,erased,not_scheduled,10,49.000000,160,2\n"
+            "1,0,4,1,erased,ge_bad,0,100.000000,100,0\n"
+            "1,2,4,1,delivered,none,1,50.000000,100,0\n");
   const std::vector<LinkRow> back = read_links_csv(file);
   ASSERT_EQ(back.size(), 5u);
   EXPECT_TRUE(same(back[0], rows[3]));
@@ -164,12 +166,15 @@ TEST_F(Records, BadFields) {
     const fs::path file = write("l.csv", lh + body);
     return error_of([&] { read_links_csv(file); });
   };
-  EXPECT_EQ(link_error("0,0,2,0,maybe,none,0,1.0\n").field(), "line 2 column outcome");
-  EXPECT_EQ(link_error("0,0,2,0,erased,gremlins,0,1.0\n").field(), "line 2 column reason");
-  EXPECT_EQ(link_error("0,0,2,0,erased,iid,256,1.0\n").field(), "line 2 column ipg_state");
-  EXPECT_EQ(link_error("0,0,2,0,erased,iid,3,inf\n").field(), "line 2 column distance_m");
-  EXPECT_EQ(link_error("0,0,-2,0,erased,iid,3,1\n").field(), "line 2 column receiver");
-  EXPECT_EQ(link_error("0,0,2,q,erased,iid,3,1\n").field(), "line 2 column seq");
+  EXPECT_EQ(link_error("0,0,2,0,maybe,none,0,1.0,100,0\n").field(), "line 2 column outcome");
+  EXPECT_EQ(link_error("0,0,2,0,erased,gremlins,0,1.0,100,0\n").field(), "line 2 column reason");
+  EXPECT_EQ(link_error("0,0,2,0,erased,iid,256,1.0,100,0\n").field(), "line 2 column ipg_state");
+  EXPECT_EQ(link_error("0,0,2,0,erased,iid,3,inf,100,0\n").field(), "line 2 column distance_m");
+  EXPECT_EQ(link_error("0,0,-2,0,erased,iid,3,1,100,0\n").field(), "line 2 column receiver");
+  EXPECT_EQ(link_error("0,0,2,q,erased,iid,3,1,100,0\n").field(), "line 2 column seq");
+  EXPECT_EQ(link_error("0,0,2,0,erased,iid,3,1,70000,0\n").field(), "line 2 column itt_ms");
+  EXPECT_EQ(link_error("0,0,2,0,erased,iid,3,1,100,x\n").field(), "line 2 column profile");
+  EXPECT_EQ(link_error("0,0,2,0,erased,iid,3,1\n").field(), "line 2") << "the old 8 columns";
 
   const ConfigError missing = error_of([&] { read_links_csv(dir_ / "nope.csv"); });
   EXPECT_EQ(missing.file(), (dir_ / "nope.csv").string());

@@ -532,7 +532,7 @@ TEST_F(ScenarioFiles, TraceReplay) {
   EXPECT_NE(f.reason().find("cannot open"), std::string::npos);
 
   // A malformed trace names the trace file and line.
-  write("bad.csv", links_csv_header() + "\n0,0,2,0,maybe,none,0,1.000000\n");
+  write("bad.csv", links_csv_header() + "\n0,0,2,0,maybe,none,0,1.000000,100,0\n");
   const ConfigError b = parse_error(
       base + "duration_s: 1 channel { trace_replay { trace_file: \"bad.csv\" } }", scenario);
   EXPECT_EQ(b.file(), (dir_ / "bad.csv").string());

@@ -20,6 +20,9 @@ struct EmulatorConfig {
   std::string dds_config_xml;         // loopback config unless given
   std::optional<std::uint64_t> seed;  // overrides the scenario's
   std::optional<core::Clock> clock;   // overrides the scenario's
+  // A restarted emulator: start at the step the agents are at (their
+  // latest Bsm) instead of 0, and restore the retained profile switches.
+  bool resume = false;
   unsigned expect_recorders = 0;      // wait for this many LinkEvent readers
   std::chrono::milliseconds discovery_timeout{30000};
   std::chrono::milliseconds stall_timeout{30000};  // lockstep: no BSM for this long

@@ -5,9 +5,11 @@
 // every receiver that listens to its sender: delivered, erased (with the
 // model's reason) or unmodeled (it never reached the emulator in time).
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "platoon/core/link_model.hpp"
@@ -25,6 +27,15 @@ struct ChannelCounters {
   std::uint64_t deadline_misses = 0;  // missing BSMs (per sender)
 };
 
+// Outcome of a profile switch request.
+struct SwitchResult {
+  bool accepted = false;
+  std::string reason;            // why not, when rejected
+  std::uint32_t profile_id = 0;  // the id links.csv shows from effective_step on
+  std::uint32_t effective_step = 0;
+  std::size_t links = 0;  // comm links switched
+};
+
 struct WorldStep {
   std::vector<RxContent> frames;  // one per vehicle, index = receiver
   std::vector<LinkRow> events;    // in link bit order
@@ -39,14 +50,34 @@ class ChannelWorld {
   // the world and its links count the BSM as unmodeled.
   WorldStep step(std::uint32_t k, std::span<const std::optional<BsmInfo>> bsms);
 
+  // Switches the targeted links to `update` from step `k` on (call it before
+  // step(k)): each BSM is decided by exactly one model, none is lost or
+  // counted twice. New link processes start fresh (their own seeded streams).
+  // A rejected request changes nothing.
+  SwitchResult apply_profile(const ProfileTarget& target, const ChannelUpdate& update,
+                             std::uint32_t k);
+
   const ChannelCounters& counters() const { return counters_; }
   const std::vector<LinkId>& links() const { return links_; }
+  const CongestionControl& congestion_control() const { return cc_; }
+  // Sender i's current inter-transmit time (ms).
+  double itt_ms(unsigned sender) const { return schedulers_[sender].itt_ms(); }
+  std::uint32_t profile_id(std::size_t link) const { return link_profile_[link]; }
 
  private:
+  void apply_schedule(std::uint32_t k);
+
   const Scenario* scenario_;
   std::vector<LinkId> links_;
+  std::deque<ChannelModel> injected_models_;        // stable addresses for the links
+  std::vector<const ChannelModel*> link_model_;     // parallel to links_
+  std::vector<std::uint32_t> link_profile_;         // parallel to links_
   std::vector<std::unique_ptr<LinkModel>> models_;  // parallel to links_
+  std::vector<double> last_distance_;               // parallel to links_
   std::vector<std::optional<BsmInfo>> last_known_;
+  CongestionControl cc_;
+  std::vector<TransmitScheduler> schedulers_;  // per sender
+  std::uint32_t next_profile_id_ = 1;
   ChannelCounters counters_;
 };
 

@@ -11,7 +11,7 @@ struct SpeedWaypoint {
 // Leader speed, piecewise linear through increasing-time waypoints and
 // constant outside them.
 class LeaderProfile {
-public:
+ public:
   LeaderProfile() = default;
   explicit LeaderProfile(std::vector<SpeedWaypoint> waypoints);  // throws if empty/unsorted
 
@@ -24,7 +24,7 @@ public:
   // The paper's Fig. 4 profile: 20 m/s, down to 15, up to 25.
   static LeaderProfile paper_default();
 
-private:
+ private:
   std::vector<SpeedWaypoint> waypoints_;
 };
 

@@ -29,12 +29,12 @@ const char* to_string(LossReason reason);
 
 struct LinkDecision {
   bool delivered;
-  LossReason reason;         // None when delivered
-  std::uint8_t ipg_state;    // IPG model: current gap state g (1..10); else 0
+  LossReason reason;       // None when delivered
+  std::uint8_t ipg_state;  // IPG model: current gap state g (1..10); else 0
 };
 
 class LinkModel {
-public:
+ public:
   virtual ~LinkModel() = default;
   virtual LinkDecision step(std::uint32_t step, double distance_m) = 0;
 };
@@ -70,53 +70,53 @@ const char* model_name(const ChannelModel& model);
 // the stationary law, so the first gap is stationary-distributed as well.
 // The TPM is the one nearest the link's distance at the moment a gap is drawn.
 class IpgMarkovLink final : public LinkModel {
-public:
+ public:
   IpgMarkovLink(const IpgProfile& profile, RandomStream rng);
   LinkDecision step(std::uint32_t step, double distance_m) override;
 
-private:
+ private:
   const IpgProfile* profile_;
   RandomStream rng_;
-  int previous_gap_ = 0;   // g of the last delivery (0: not started)
-  int current_gap_ = 0;    // g being waited out
+  int previous_gap_ = 0;  // g of the last delivery (0: not started)
+  int current_gap_ = 0;   // g being waited out
   int steps_into_gap_ = 0;
 };
 
 class IidLink final : public LinkModel {
-public:
+ public:
   IidLink(IidModel model, RandomStream rng);
   LinkDecision step(std::uint32_t step, double distance_m) override;
 
-private:
+ private:
   IidModel model_;
   RandomStream rng_;
 };
 
 // Starts in its stationary state; transitions before each step's loss draw.
 class GilbertElliottLink final : public LinkModel {
-public:
+ public:
   GilbertElliottLink(GilbertElliottModel model, RandomStream rng);
   LinkDecision step(std::uint32_t step, double distance_m) override;
   bool in_bad_state() const { return bad_; }
 
-private:
+ private:
   GilbertElliottModel model_;
   RandomStream rng_;
   bool bad_;
 };
 
 class IdealLink final : public LinkModel {
-public:
+ public:
   LinkDecision step(std::uint32_t step, double distance_m) override;
 };
 
 class TraceReplayLink final : public LinkModel {
-public:
+ public:
   TraceReplayLink(const std::vector<bool>& outcomes, bool loop);
   // Steps beyond a non-looping trace are erased with reason Trace.
   LinkDecision step(std::uint32_t step, double distance_m) override;
 
-private:
+ private:
   const std::vector<bool>* outcomes_;
   bool loop_;
 };

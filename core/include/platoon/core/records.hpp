@@ -27,6 +27,8 @@ struct LinkRow {
   LossReason reason;
   std::uint8_t ipg_state;
   double distance_m;
+  std::uint16_t itt_ms = 100;    // sender's inter-transmit time (step when CC is off)
+  std::uint32_t profile_id = 0;  // 0: the scenario's channel; n: the n-th switch
 };
 
 // Header + rows, sorted by (step, vehicle) / (step, receiver, sender) so that

@@ -10,7 +10,7 @@
 namespace platoon::core {
 
 class RandomStream {
-public:
+ public:
   explicit RandomStream(std::uint64_t seed);
 
   // Independent stream for the directed link sender -> receiver.
@@ -25,7 +25,7 @@ public:
   // Index i with probability weights[i] / sum(weights) (inverse CDF).
   std::size_t discrete(std::span<const double> weights);
 
-private:
+ private:
   std::uint64_t s_[4];  // xoshiro256** state
 };
 

@@ -20,6 +20,12 @@ core::RxContent from_wire(const platoon_wire_RxFrame& frame);
 platoon_wire_LinkEvent to_wire(const core::LinkRow& row);
 core::LinkRow from_wire(const platoon_wire_LinkEvent& event);
 
+// A ProfileCommand's target; the command's payload and format are read as
+// they are (see core::parse_channel_update).
+core::ProfileTarget target_of(const platoon_wire_ProfileCommand& command);
+// Fills scope and ids of `command` from `target`.
+void set_target(platoon_wire_ProfileCommand& command, const core::ProfileTarget& target);
+
 platoon_wire_VehicleState to_wire(const core::StateRow& row);
 core::StateRow from_wire(const platoon_wire_VehicleState& state);
 

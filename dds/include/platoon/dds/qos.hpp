@@ -29,6 +29,9 @@ class Qos {
   static Qos lossless();
   // Reliable, keep-last(1), transient-local: state a late joiner must see.
   static Qos latest_state();
+  // Reliable, keep-all, transient-local: commands a late or restarted
+  // emulator must still see, in order.
+  static Qos durable_commands();
 
  private:
   dds_qos_t* qos_;

@@ -53,6 +53,14 @@ class Writer {
           "dds_get_publication_matched_status");
     return status.current_count;
   }
+  // Readers ever matched: grows when a new reader appears, even while a dead
+  // one is still counted as matched (until its participant lease expires).
+  uint32_t total_matched() const {
+    dds_publication_matched_status_t status{};
+    check(dds_get_publication_matched_status(entity_.get(), &status),
+          "dds_get_publication_matched_status");
+    return status.total_count;
+  }
   // Waits until every matched reader has acknowledged every sample written.
   dds_return_t wait_for_acks(dds_duration_t timeout) {
     return dds_wait_for_acks(entity_.get(), timeout);

@@ -32,6 +32,19 @@ template <>
 struct TopicTraits<platoon_wire_LinkEventBatch> {
   static const dds_topic_descriptor_t& descriptor() { return platoon_wire_LinkEventBatch_desc; }
 };
+template <>
+struct TopicTraits<platoon_wire_VehicleFeedback> {
+  static const dds_topic_descriptor_t& descriptor() { return platoon_wire_VehicleFeedback_desc; }
+};
+
+template <>
+struct TopicTraits<platoon_wire_ProfileCommand> {
+  static const dds_topic_descriptor_t& descriptor() { return platoon_wire_ProfileCommand_desc; }
+};
+template <>
+struct TopicTraits<platoon_wire_ProfileAck> {
+  static const dds_topic_descriptor_t& descriptor() { return platoon_wire_ProfileAck_desc; }
+};
 
 namespace topic {
 inline constexpr const char* kBsm = "platoon/Bsm";
@@ -41,8 +54,16 @@ inline std::string rx_frame_for(unsigned receiver) {
 }
 inline constexpr const char* kVehicleState = "platoon/VehicleState";
 inline constexpr const char* kAccelCommand = "platoon/AccelCommand";
+inline constexpr const char* kVehicleFeedback = "platoon/VehicleFeedback";
 inline constexpr const char* kLinkEvents = "platoon/LinkEvents";
 inline constexpr const char* kRunStatus = "platoon/RunStatus";
+// Operator -> emulator: loss profiles injected at runtime.
+inline constexpr const char* kProfileCommand = "platoon/ProfileCommand";
+// Emulator -> operator: accepted / rejected.
+inline constexpr const char* kProfileAck = "platoon/ProfileAck";
+// The run's recorder republishes every accepted command here (transient
+// local), so an emulator that restarts mid-run gets them back.
+inline constexpr const char* kRetainedProfileCommand = "platoon/RetainedProfileCommand";
 }  // namespace topic
 
 }  // namespace platoon::dds

@@ -3,6 +3,7 @@
 // every LinkEvent (batched per step) and the emulator's RunStatus.
 #include <chrono>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -13,6 +14,19 @@
 
 namespace platoon::launcher {
 
+// One answered profile command, as summary.json lists it.
+struct ProfileSwitch {
+  std::string command_id;
+  bool accepted = false;
+  std::uint32_t effective_step = 0;
+  std::uint32_t profile_id = 0;
+  std::uint32_t links = 0;
+  std::string reason;
+};
+
+// Also the run's memory of accepted profile switches: each command the
+// emulator accepts is republished on the retained topic (transient local), so
+// an emulator restarted mid-run restores them.
 class Recorder {
  public:
   Recorder(std::uint32_t domain_id, const std::string& dds_config_xml);
@@ -29,15 +43,20 @@ class Recorder {
   std::vector<core::StateRow> take_states() { return std::move(states_); }
   std::vector<core::LinkRow> take_links() { return std::move(links_); }
   const std::optional<platoon_wire_RunStatus>& status() const { return status_; }
+  // Every acknowledgment of a profile command seen, in arrival order.
+  const std::vector<ProfileSwitch>& profile_switches() const { return switches_; }
   std::uint32_t link_batches() const { return link_batches_; }
 
  private:
   struct Dds;
+  struct Commands;
   std::unique_ptr<Dds> dds_;
+  std::unique_ptr<Commands> commands_;
   std::vector<core::StateRow> states_;
   std::vector<core::LinkRow> links_;
   std::optional<platoon_wire_RunStatus> status_;
   std::uint32_t link_batches_ = 0;
+  std::vector<ProfileSwitch> switches_;
 };
 
 }  // namespace platoon::launcher

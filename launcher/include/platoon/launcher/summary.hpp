@@ -7,6 +7,7 @@
 
 #include "platoon/core/records.hpp"
 #include "platoon/core/scenario.hpp"
+#include "platoon/launcher/recorder.hpp"
 
 namespace platoon::launcher {
 
@@ -26,7 +27,8 @@ struct RunTiming {
 nlohmann::ordered_json make_summary(const core::Scenario& scenario,
                                     const std::vector<core::StateRow>& states,
                                     const std::vector<core::LinkRow>& links,
-                                    const RunTiming& timing);
+                                    const RunTiming& timing,
+                                    const std::vector<ProfileSwitch>& switches = {});
 
 // The short human summary printed at the end of a run.
 std::string human_summary(const nlohmann::ordered_json& summary);

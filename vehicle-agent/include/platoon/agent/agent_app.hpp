@@ -11,6 +11,11 @@
 
 namespace platoon::agent {
 
+// Where the vehicle's speed and acceleration come from: the internal double
+// integrator, or (HIL) the VehicleFeedback the can-gateway publishes from the
+// ECU's CAN frames.
+enum class Plant { Model, Can };
+
 struct AgentConfig {
   std::filesystem::path scenario_file;
   unsigned vehicle_id = 0;
@@ -24,6 +29,10 @@ struct AgentConfig {
   std::chrono::milliseconds frame_timeout{30000};
   // Test hook for the realtime clock: sleep this long before each Bsm.
   std::chrono::milliseconds extra_delay{0};
+  Plant plant = Plant::Model;
+  // Plant::Can: no VehicleFeedback for this long (wall clock) means the HIL
+  // loop is broken; the agent gives up (exit 5).
+  std::chrono::milliseconds feedback_timeout{2000};
 };
 
 class AgentApp {
@@ -33,7 +42,8 @@ class AgentApp {
   AgentApp(const AgentApp&) = delete;
   AgentApp& operator=(const AgentApp&) = delete;
 
-  // 0 when the scenario is done, 3 on a discovery or frame timeout, 128+signal.
+  // 0 when the scenario is done, 3 on a discovery or frame timeout, 5 when
+  // the HIL feedback stops (Plant::Can), 128+signal.
   int run();
 
  private:

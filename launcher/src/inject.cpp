@@ -1,0 +1,132 @@
+#include "platoon/launcher/inject.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <iostream>
+#include <thread>
+
+#include "platoon/dds/convert.hpp"
+#include "platoon/dds/stop_signal.hpp"
+#include "platoon/dds/wire.hpp"
+
+namespace platoon::launcher {
+namespace {
+
+namespace wire = platoon::dds;
+using SteadyClock = std::chrono::steady_clock;
+
+std::pair<std::string, std::string> split_pair(const std::string& text, const char* what) {
+  const auto colon = text.find(':');
+  if (colon == std::string::npos || colon == 0 || colon + 1 == text.size())
+    throw std::invalid_argument(fmt::format("{} '{}' must look like A:B", what, text));
+  return {text.substr(0, colon), text.substr(colon + 1)};
+}
+
+template <class T, class F>
+T parse_number(const std::string& text, F convert, const char* what) {
+  std::size_t used = 0;
+  T value{};
+  try {
+    value = convert(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size())
+    throw std::invalid_argument(fmt::format("{}: '{}' is not a number", what, text));
+  return value;
+}
+
+unsigned parse_id(const std::string& text) {
+  const unsigned long v = parse_number<unsigned long>(
+      text, [](const std::string& t, std::size_t* used) { return std::stoul(t, used); },
+      "vehicle id");
+  if (text.front() == '-' || v > 65535)
+    throw std::invalid_argument(fmt::format("vehicle id '{}' is out of range", text));
+  return static_cast<unsigned>(v);
+}
+
+}  // namespace
+
+core::ProfileTarget parse_link_target(const std::string& text) {
+  const auto [s, r] = split_pair(text, "--link");
+  core::ProfileTarget t;
+  t.scope = core::ProfileTarget::Scope::Link;
+  t.sender = parse_id(s);
+  t.receiver = parse_id(r);
+  return t;
+}
+
+core::ProfileTarget parse_distance_target(const std::string& text) {
+  const auto [a, b] = split_pair(text, "--distance");
+  const auto to_double = [](const std::string& x, std::size_t* used) { return std::stod(x, used); };
+  core::ProfileTarget t;
+  t.scope = core::ProfileTarget::Scope::Distance;
+  t.min_m = parse_number<double>(a, to_double, "--distance");
+  t.max_m = parse_number<double>(b, to_double, "--distance");
+  if (!(t.min_m >= 0.0 && t.max_m >= t.min_m && std::isfinite(t.max_m)))
+    throw std::invalid_argument(fmt::format("--distance {}: need 0 <= A <= B", text));
+  return t;
+}
+
+int inject_profile(const InjectOptions& options) {
+  const auto [format, bytes] = core::encode_profile_file(options.profile_file);
+  const std::string id =
+      options.command_id.empty()
+          ? fmt::format("inject-{}-{}", getpid(),
+                        std::chrono::system_clock::now().time_since_epoch().count())
+          : options.command_id;
+
+  wire::Participant participant(options.domain_id, options.dds_config_xml);
+  wire::Topic<platoon_wire_ProfileCommand> command_topic(participant, wire::topic::kProfileCommand);
+  wire::Writer<platoon_wire_ProfileCommand> writer(participant, command_topic,
+                                                   wire::Qos::durable_commands());
+  wire::Topic<platoon_wire_ProfileAck> ack_topic(participant, wire::topic::kProfileAck);
+  wire::Reader<platoon_wire_ProfileAck> reader(participant, ack_topic,
+                                               wire::Qos::durable_commands());
+  wire::WaitSet waitset(participant);
+  waitset.attach(reader);
+
+  std::string payload = bytes;
+  platoon_wire_ProfileCommand command{};
+  std::string id_storage = id;  // the C struct wants a mutable char*
+  command.command_id = id_storage.data();
+  dds::set_target(command, options.target);
+  command.format = format == core::ProfileFormat::LossProfile ? platoon_wire_FORMAT_LOSS_PROFILE
+                                                              : platoon_wire_FORMAT_CHANNEL;
+  command.payload._buffer = reinterpret_cast<uint8_t*>(payload.data());
+  command.payload._length = command.payload._maximum = static_cast<uint32_t>(payload.size());
+  command.payload._release = false;
+  // Transient local: an emulator that joins within the timeout still gets it.
+  wire::check(writer.write(command), "publishing profile command " + id);
+
+  const auto deadline = SteadyClock::now() + options.timeout;
+  while (SteadyClock::now() < deadline) {
+    if (int sig = dds::stop_signal()) return 128 + sig;
+    std::optional<int> verdict;
+    reader.take_each([&](const platoon_wire_ProfileAck& ack) {
+      if (verdict || ack.command_id == nullptr || id != ack.command_id) return;
+      if (ack.accepted) {
+        std::cout << fmt::format("accepted: {} on {} from step {} (profile id {}, {} links)\n", id,
+                                 core::to_string(options.target), ack.effective_step,
+                                 ack.profile_id, ack.links);
+        verdict = 0;
+      } else {
+        std::cout << fmt::format("rejected: {}: {}\n", id, ack.reason ? ack.reason : "");
+        verdict = 1;
+      }
+    });
+    if (verdict) {
+      // The run's recorder keeps accepted commands for a restarted emulator:
+      // make sure it has ours before this writer goes away.
+      writer.wait_for_acks(DDS_SECS(2));
+      return *verdict;
+    }
+    waitset.wait(std::chrono::milliseconds(50));
+  }
+  std::cerr << fmt::format("no channel emulator answered {} within {} ms (domain {})\n", id,
+                           options.timeout.count(), options.domain_id);
+  return 2;
+}
+
+}  // namespace platoon::launcher

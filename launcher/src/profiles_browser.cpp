@@ -1,0 +1,66 @@
+#include "platoon/launcher/profiles_browser.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <vector>
+
+#include "platoon/core/scenario.hpp"
+
+namespace platoon::launcher {
+namespace {
+
+// Deliveries per step implied by a table: 1 / E_mu[g].
+double delivery_ratio(const core::IpgTable& table) {
+  double mean_gap = 0.0;
+  for (int g = 0; g < core::kIpgStates; ++g) mean_gap += (g + 1) * table.stationary(g);
+  return 1.0 / mean_gap;
+}
+
+std::string format_table(const core::IpgTable& table) {
+  std::string out = fmt::format("  distance {} m: delivery ratio {:.4f} per step\n",
+                                table.distance_m, delivery_ratio(table));
+  out += "    stationary";
+  for (int g = 0; g < core::kIpgStates; ++g) out += fmt::format(" {:6.4f}", table.stationary(g));
+  out += "\n    g\\g'      ";
+  for (int g = 1; g <= core::kIpgStates; ++g) out += fmt::format(" {:>6}", g * 100);
+  out += "\n";
+  for (int r = 0; r < core::kIpgStates; ++r) {
+    out += fmt::format("    {:>4} ms   ", (r + 1) * 100);
+    for (int c = 0; c < core::kIpgStates; ++c) out += fmt::format(" {:6.4f}", table.tpm(r, c));
+    out += "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string list_profiles(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() == ".textproto") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::string out = fmt::format("{:<22} {:<8} {:<4} {:<22} {:>9} {:>9}\n", "file", "density", "CC",
+                                "distances", "pdr@25m", "pdr@175m");
+  for (const auto& file : files) {
+    const core::IpgProfile p = core::load_profile(file);
+    out += fmt::format("{:<22} {:<8} {:<4} {:<22} {:>9.4f} {:>9.4f}\n", file.filename().string(),
+                       core::to_string(p.density), p.congestion_control ? "yes" : "no",
+                       fmt::format("{}..{} m ({})", p.tables.front().distance_m,
+                                   p.tables.back().distance_m, p.tables.size()),
+                       delivery_ratio(p.nearest(25.0)), delivery_ratio(p.nearest(175.0)));
+  }
+  return out;
+}
+
+std::string show_profile(const std::filesystem::path& file, std::optional<double> distance_m) {
+  const core::IpgProfile p = core::load_profile(file);
+  std::string out = fmt::format("{} ({} density, CC {})\n{}\n", p.name, core::to_string(p.density),
+                                p.congestion_control ? "on" : "off", p.provenance);
+  if (distance_m) return out + format_table(p.nearest(*distance_m));
+  for (const core::IpgTable& table : p.tables) out += format_table(table);
+  return out;
+}
+
+}  // namespace platoon::launcher

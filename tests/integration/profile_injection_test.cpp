@@ -1,0 +1,241 @@
+// Issue "loss profiles injected at runtime": the operator CLI against a
+// running platoon of real processes (domains 120-129 are this file's).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <thread>
+
+#include "platoon/core/records.hpp"
+#include "platoon/dds/participant.hpp"
+#include "platoon/launcher/child_process.hpp"
+#include "platoon/launcher/recorder.hpp"
+#include "process_support.hpp"
+
+namespace platoon::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+std::filesystem::path data(const std::string& name) {
+  return kSourceDir / "tests" / "integration" / "data" / name;
+}
+
+CommandResult inject(const std::vector<std::string>& args, const std::filesystem::path& log) {
+  std::vector<std::string> argv = {(kBinDir / "platoon").string(), "inject"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return run_command(argv, 60s, log);
+}
+
+bool wait_for(const std::function<bool()>& condition, std::chrono::seconds limit) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (condition()) return true;
+    std::this_thread::sleep_for(50ms);
+  }
+  return condition();
+}
+
+// Mean number of steps between deliveries on one link, over [from, to).
+double mean_gap(const std::vector<core::LinkRow>& rows, unsigned s, unsigned r, std::uint32_t from,
+                std::uint32_t to) {
+  std::int64_t last = -1, sum = 0, count = 0;
+  for (const core::LinkRow& row : rows) {
+    if (row.sender != s || row.receiver != r || row.step < from || row.step >= to) continue;
+    if (row.outcome != core::LinkOutcome::Delivered) continue;
+    if (last >= 0) {
+      sum += row.step - last;
+      ++count;
+    }
+    last = row.step;
+  }
+  return count > 0 ? static_cast<double>(sum) / static_cast<double>(count) : 1e9;
+}
+
+void write_profile_variant(const std::filesystem::path& out, const std::string& from,
+                           const std::string& to) {
+  std::string text = read_file(kSourceDir / "profiles" / "high-cc.textproto");
+  const auto at = text.find(from);
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, from.size(), to);
+  std::ofstream(out) << text;
+}
+
+TEST(ProfileInjection, RealtimeSwitchChangesOnlyTheTargetedLinkAndBadProfilesAreRefused) {
+  TempDir dir("inject");
+  const std::string domain = "120";
+  const std::filesystem::path out = dir.path() / "out";
+  launcher::ChildProcess run(
+      "platoon",
+      {(kBinDir / "platoon").string(), "run", data("realtime-inject.textproto").string(), "--out",
+       out.string(), "--domain", domain, "--no-progress"},
+      dir.path() / "run.log");
+  ASSERT_TRUE(wait_for(
+      [&] {
+        return !find_processes({"--domain", domain, "--id", "4"}).empty();
+      },
+      30s));
+  std::this_thread::sleep_for(2s);  // let the run get going: ~20 steps
+  const std::vector<std::string> dds = {"--domain", domain, "--dds-config",
+                                        (out / "cyclonedds.xml").string()};
+  auto with_dds = [&](std::vector<std::string> args) {
+    args.insert(args.end(), dds.begin(), dds.end());
+    return args;
+  };
+
+  const CommandResult ok =
+      inject(with_dds({(kSourceDir / "profiles" / "high-cc.textproto").string(), "--link", "0:4",
+                       "--id", "switch-0-4"}),
+             dir.path() / "inject-ok.log");
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(ok.output, m, std::regex("from step ([0-9]+)"))) << ok.output;
+  const std::uint32_t switch_step = static_cast<std::uint32_t>(std::stoul(m[1]));
+
+  // Refused, each with its reason; the running profile stays.
+  write_profile_variant(dir.path() / "nonstochastic.textproto", "p: ", "p: 0.5\n    p: ");
+  const CommandResult bad_row =
+      inject(with_dds({(dir.path() / "nonstochastic.textproto").string(), "--link", "0:3"}),
+             dir.path() / "inject-bad-row.log");
+  EXPECT_EQ(bad_row.exit_code, 1) << bad_row.output;
+  EXPECT_NE(bad_row.output.find("row[0]"), std::string::npos) << bad_row.output;
+  write_profile_variant(dir.path() / "malformed.textproto", "table {", "table { oops: 1");
+  const CommandResult malformed =
+      inject(with_dds({(dir.path() / "malformed.textproto").string()}), dir.path() / "m.log");
+  EXPECT_EQ(malformed.exit_code, 2) << "refused before sending: " << malformed.output;
+  EXPECT_NE(malformed.output.find("malformed.textproto"), std::string::npos) << malformed.output;
+  const CommandResult unknown_link =
+      inject(with_dds({(kSourceDir / "profiles" / "high-cc.textproto").string(), "--link", "3:1"}),
+             dir.path() / "inject-unknown.log");
+  EXPECT_EQ(unknown_link.exit_code, 1);
+  EXPECT_NE(unknown_link.output.find("3->1 is not a comm link"), std::string::npos)
+      << unknown_link.output;
+  // CC on one link's new ideal channel while the other links keep IPG tables.
+  const CommandResult cc_on_ipg = inject(
+      with_dds({data("cc-on.textproto").string(), "--link", "0:3"}), dir.path() / "inject-cc.log");
+  EXPECT_EQ(cc_on_ipg.exit_code, 1) << cc_on_ipg.output;
+  EXPECT_NE(cc_on_ipg.output.find("congestion control"), std::string::npos) << cc_on_ipg.output;
+
+  ASSERT_TRUE(wait_for([&] { return run.poll().has_value(); }, 60s));
+  ASSERT_TRUE(WIFEXITED(*run.poll()) && WEXITSTATUS(*run.poll()) == 0)
+      << read_file(dir.path() / "run.log");
+
+  const auto rows = core::read_links_csv(out / "links.csv");
+  const nlohmann::json summary = nlohmann::json::parse(read_file(out / "summary.json"));
+  EXPECT_EQ(summary["unmodeled_loss"], 0);
+  EXPECT_EQ(summary["tx"].get<std::uint64_t>(),
+            summary["delivered"].get<std::uint64_t>() + summary["erased"].get<std::uint64_t>());
+  EXPECT_EQ(summary["tx"].get<std::uint64_t>(), rows.size());
+  for (const core::LinkRow& row : rows) {
+    const bool target = row.sender == 0 && row.receiver == 4;
+    EXPECT_EQ(row.profile_id, target && row.step >= switch_step ? 1u : 0u)
+        << row.sender << "->" << row.receiver << " at " << row.step;
+  }
+  const std::uint32_t end = summary["steps"];
+  // Low density Base at 200 m delivers ~97 %; high density CC ~40 % per step.
+  EXPECT_LT(mean_gap(rows, 0, 4, 0, switch_step), 1.3);
+  EXPECT_GT(mean_gap(rows, 0, 4, switch_step, end), 1.8);
+  EXPECT_LT(mean_gap(rows, 0, 3, switch_step, end), 1.3) << "a link that was not switched";
+  EXPECT_LT(mean_gap(rows, 2, 4, switch_step, end), 1.3);
+  std::map<bool, int> answers;
+  for (const auto& s : summary["profile_switches"]) ++answers[s["accepted"].get<bool>()];
+  EXPECT_EQ(answers[true], 1);
+  EXPECT_EQ(answers[false], 3);
+}
+
+TEST(ProfileInjection, NoEmulatorAnsweringExitsTwo) {
+  TempDir dir("inject-none");
+  const CommandResult r = inject({(kSourceDir / "profiles" / "low-base.textproto").string(),
+                                  "--domain", "121", "--timeout", "1"},
+                                 dir.path() / "none.log");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("no channel emulator answered"), std::string::npos) << r.output;
+}
+
+TEST(ProfileInjection, RestartedEmulatorComesBackWithTheLastAcceptedProfile) {
+  TempDir dir("restart");
+  const std::uint32_t domain = 122;
+  const std::string d = std::to_string(domain);
+  const std::string xml = dds::loopback_config_xml();
+  std::ofstream(dir.path() / "dds.xml") << xml;
+  const std::string scenario = data("long-lockstep.textproto").string();
+  // The run's recorder, as the launcher has it: it retains accepted switches.
+  launcher::Recorder recorder(domain, xml);
+  const auto emulator_argv = [&](bool resume) {
+    std::vector<std::string> a = {(kBinDir / "channel-emulator").string(),
+                                  "--scenario",
+                                  scenario,
+                                  "--domain",
+                                  d,
+                                  "--expect-recorders",
+                                  "1"};
+    if (resume) a.push_back("--resume");
+    return a;
+  };
+  std::optional<launcher::ChildProcess> emulator;
+  emulator.emplace("emulator", emulator_argv(false), dir.path() / "emulator-1.log");
+  std::vector<launcher::ChildProcess> agents;
+  for (int i = 0; i < 5; ++i) {
+    agents.emplace_back("agent",
+                        std::vector<std::string>{(kBinDir / "vehicle-agent").string(), "--scenario",
+                                                 scenario, "--id", std::to_string(i), "--domain", d,
+                                                 "--expect-recorders", "1"},
+                        dir.path() / ("agent-" + std::to_string(i) + ".log"));
+  }
+  ASSERT_TRUE(wait_for(
+      [&] {
+        recorder.poll(10ms);
+        return recorder.links().size() > 600;
+      },
+      60s));
+
+  const CommandResult ok =
+      inject({data("lossy-channel.textproto").string(), "--link", "1:4", "--domain", d,
+              "--dds-config", (dir.path() / "dds.xml").string(), "--id", "lose-1-4"},
+             dir.path() / "inject.log");
+  ASSERT_EQ(ok.exit_code, 0) << ok.output;
+  ASSERT_TRUE(wait_for(
+      [&] {
+        recorder.poll(10ms);
+        return !recorder.profile_switches().empty();
+      },
+      10s));
+
+  // Kill the emulator; a new one resumes where the agents are.
+  ASSERT_EQ(kill(emulator->pid(), SIGKILL), 0);
+  emulator.reset();
+  recorder.poll(100ms);
+  const std::size_t before_restart = recorder.links().size();
+  emulator.emplace("emulator", emulator_argv(true), dir.path() / "emulator-2.log");
+  ASSERT_TRUE(wait_for(
+      [&] {
+        recorder.poll(10ms);
+        return recorder.links().size() > before_restart + 600;
+      },
+      60s))
+      << read_file(dir.path() / "emulator-2.log");
+
+  const std::string log2 = read_file(dir.path() / "emulator-2.log");
+  EXPECT_NE(log2.find("profile lose-1-4 (restored) accepted"), std::string::npos) << log2;
+  std::size_t target_rows = 0;
+  for (std::size_t i = before_restart; i < recorder.links().size(); ++i) {
+    const core::LinkRow& row = recorder.links()[i];
+    if (row.sender == 1 && row.receiver == 4) {
+      ++target_rows;
+      EXPECT_EQ(row.outcome, core::LinkOutcome::Erased) << "step " << row.step;
+      EXPECT_GE(row.profile_id, 1u);
+    } else {
+      EXPECT_EQ(row.profile_id, 0u);
+    }
+  }
+  EXPECT_GT(target_rows, 50u);
+  for (auto& agent : agents) agent.terminate();
+  emulator->terminate();
+}
+
+}  // namespace
+}  // namespace platoon::test
