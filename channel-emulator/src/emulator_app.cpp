@@ -213,6 +213,18 @@ platoon_wire_LinkEventBatch batch_of(std::uint32_t k, const std::vector<core::Li
   return batch;
 }
 
+// Congestion control moves a sender's ITT a little every step while the
+// density is smoothed; log it whenever it crosses a 10 ms boundary.
+void log_itt_changes(const core::ChannelWorld& world, std::uint32_t k, std::vector<long>& logged) {
+  for (unsigned i = 0; i < logged.size(); ++i) {
+    const long itt = std::lround(world.itt_ms(i));
+    if (itt / 10 != logged[i] / 10) {
+      spdlog::info("step {}: vehicle {} inter-transmit time {} -> {} ms", k, i, logged[i], itt);
+      logged[i] = itt;
+    }
+  }
+}
+
 }  // namespace
 
 EmulatorApp::EmulatorApp(EmulatorConfig config)
@@ -256,6 +268,7 @@ int EmulatorApp::run() {
   std::vector<platoon_wire_DeliveredBsm> delivered_storage;
   std::vector<platoon_wire_LinkEvent> event_storage;
   std::uint64_t write_errors = 0;
+  std::vector<long> logged_itt(n, std::lround(scenario_.step_s * 1e3));
 
   for (std::uint32_t k = first_step; k < steps; ++k) {
     const auto tick = start + step_period * (k - first_step + 1);
@@ -290,6 +303,7 @@ int EmulatorApp::run() {
     control.at_step_boundary(k);
 
     const core::WorldStep out = world.step(k, bsms);
+    log_itt_changes(world, k, logged_itt);
     for (unsigned i = 0; i < n; ++i) {
       if (d.rx_writers[i].write(
               dds::to_wire(i, out.frames[i], scenario_.step_s, delivered_storage)) < 0) {

@@ -1,6 +1,7 @@
 #include "platoon/dds/convert.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace platoon::dds {
 namespace {
@@ -93,24 +94,20 @@ core::LinkRow from_wire(const platoon_wire_LinkEvent& event) {
                        event.profile_id};
 }
 
+namespace {
+using Scope = core::ProfileTarget::Scope;
+constexpr std::pair<platoon_wire_TargetScope, Scope> kScopes[] = {
+    {platoon_wire_TARGET_ALL, Scope::All},
+    {platoon_wire_TARGET_LINK, Scope::Link},
+    {platoon_wire_TARGET_SENDER, Scope::Sender},
+    {platoon_wire_TARGET_RECEIVER, Scope::Receiver},
+    {platoon_wire_TARGET_DISTANCE, Scope::Distance}};
+}  // namespace
+
 core::ProfileTarget target_of(const platoon_wire_ProfileCommand& command) {
   core::ProfileTarget t;
-  switch (command.scope) {
-    case platoon_wire_TARGET_ALL:
-      t.scope = core::ProfileTarget::Scope::All;
-      break;
-    case platoon_wire_TARGET_LINK:
-      t.scope = core::ProfileTarget::Scope::Link;
-      break;
-    case platoon_wire_TARGET_SENDER:
-      t.scope = core::ProfileTarget::Scope::Sender;
-      break;
-    case platoon_wire_TARGET_RECEIVER:
-      t.scope = core::ProfileTarget::Scope::Receiver;
-      break;
-    case platoon_wire_TARGET_DISTANCE:
-      t.scope = core::ProfileTarget::Scope::Distance;
-      break;
+  for (const auto& [wire_scope, scope] : kScopes) {
+    if (wire_scope == command.scope) t.scope = scope;
   }
   t.sender = command.sender;
   t.receiver = command.receiver;
@@ -120,22 +117,8 @@ core::ProfileTarget target_of(const platoon_wire_ProfileCommand& command) {
 }
 
 void set_target(platoon_wire_ProfileCommand& command, const core::ProfileTarget& t) {
-  switch (t.scope) {
-    case core::ProfileTarget::Scope::All:
-      command.scope = platoon_wire_TARGET_ALL;
-      break;
-    case core::ProfileTarget::Scope::Link:
-      command.scope = platoon_wire_TARGET_LINK;
-      break;
-    case core::ProfileTarget::Scope::Sender:
-      command.scope = platoon_wire_TARGET_SENDER;
-      break;
-    case core::ProfileTarget::Scope::Receiver:
-      command.scope = platoon_wire_TARGET_RECEIVER;
-      break;
-    case core::ProfileTarget::Scope::Distance:
-      command.scope = platoon_wire_TARGET_DISTANCE;
-      break;
+  for (const auto& [wire_scope, scope] : kScopes) {
+    if (scope == t.scope) command.scope = wire_scope;
   }
   command.sender = static_cast<uint16_t>(t.sender);
   command.receiver = static_cast<uint16_t>(t.receiver);

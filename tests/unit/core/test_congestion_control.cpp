@@ -96,6 +96,21 @@ TEST(CongestionControlInTheWorld, UnscheduledSlotsAreErasedWithTheirReasonAndItt
   EXPECT_NEAR(ratio, 0.25, 0.02);
 }
 
+TEST(CongestionControlInTheWorld, BackgroundDensityChangesAtRuntimeThroughAProfileSwitch) {
+  const Scenario s = cc_scenario("ideal {}", 0.0);  // 4 platoon members in range at most
+  ChannelWorld world(s);
+  std::vector<std::optional<BsmInfo>> bsms;
+  for (unsigned i = 0; i < 5; ++i) bsms.push_back(BsmInfo{i, 0, -50.0 * i, 20.0, 0.0});
+  for (std::uint32_t k = 0; k < 10; ++k) world.step(k, bsms);
+  EXPECT_DOUBLE_EQ(world.itt_ms(2), 100.0);
+  CongestionControl busy = s.congestion_control;
+  busy.background_density_veh_per_m = 0.75;  // 150 vehicles within 100 m
+  ASSERT_TRUE(world.apply_profile(ProfileTarget{}, ChannelUpdate{IdealModel{}, busy}, 10).accepted);
+  for (std::uint32_t k = 10; k < 400; ++k) world.step(k, bsms);
+  EXPECT_NEAR(world.itt_ms(2), 600.0, 1.0) << "smoothed towards 152 vehicles: the 600 ms cap";
+  EXPECT_DOUBLE_EQ(world.congestion_control().background_density_veh_per_m, 0.75);
+}
+
 TEST(CongestionControlInTheWorld, RefusedWithAnIpgProfile) {
   try {
     parse_scenario(

@@ -157,3 +157,23 @@ TEST(DdsConvert, WireEnumsMatchTheCoreEnums) {
 
 }  // namespace
 }  // namespace platoon::dds
+
+namespace platoon::dds {
+namespace {
+
+TEST(DdsConvert, ProfileTargetsRoundTripForEveryScope) {
+  using Scope = core::ProfileTarget::Scope;
+  for (Scope scope : {Scope::All, Scope::Link, Scope::Sender, Scope::Receiver, Scope::Distance}) {
+    const core::ProfileTarget t{scope, 2, 4, 50.0, 150.0};
+    platoon_wire_ProfileCommand command{};
+    set_target(command, t);
+    const core::ProfileTarget back = target_of(command);
+    EXPECT_EQ(back.scope, scope);
+    EXPECT_EQ(back.sender, 2u);
+    EXPECT_EQ(back.receiver, 4u);
+    EXPECT_DOUBLE_EQ(back.max_m, 150.0);
+  }
+}
+
+}  // namespace
+}  // namespace platoon::dds
