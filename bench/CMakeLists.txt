@@ -1,2 +1,3 @@
 add_subdirectory(mjls)
 add_subdirectory(platoon)
+add_subdirectory(can)

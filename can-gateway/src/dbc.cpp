@@ -1,0 +1,78 @@
+#include "platoon/can/dbc.hpp"
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+namespace platoon::can {
+
+const DbcSignal* DbcMessage::find(std::string_view signal) const {
+  for (const DbcSignal& s : signals)
+    if (s.name == signal) return &s;
+  return nullptr;
+}
+
+const DbcMessage* Dbc::find(std::uint32_t id) const {
+  for (const DbcMessage& m : messages)
+    if (m.id == id) return &m;
+  return nullptr;
+}
+
+Dbc parse_dbc(std::string_view text) {
+  static const std::regex bo(R"re(^BO_\s+(\d+)\s+(\w+)\s*:\s*(\d+)\s+(\w+)\s*$)re");
+  static const std::regex sg(
+      R"re(^\s*SG_\s+(\w+)\s*:\s*(\d+)\|(\d+)@([01])([+-])\s*\(([^,]+),([^)]+)\)\s*\[([^|]+)\|([^\]]+)\]\s*"([^"]*)"\s*(.*)$)re");
+  Dbc dbc;
+  std::istringstream in{std::string(text)};
+  std::string line;
+  unsigned number = 0;
+  auto fail = [&](const std::string& what) {
+    throw std::runtime_error("line " + std::to_string(number) + ": " + what + ": " + line);
+  };
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::smatch m;
+    if (line.rfind("BO_ ", 0) == 0) {
+      if (!std::regex_match(line, m, bo)) fail("malformed BO_");
+      DbcMessage msg;
+      msg.id = static_cast<std::uint32_t>(std::stoul(m[1].str()));
+      msg.name = m[2].str();
+      msg.dlc = static_cast<unsigned>(std::stoul(m[3].str()));
+      msg.sender = m[4].str();
+      dbc.messages.push_back(std::move(msg));
+    } else if (line.find("SG_ ") != std::string::npos && line.find("CM_") == std::string::npos) {
+      if (dbc.messages.empty()) fail("SG_ before any BO_");
+      if (!std::regex_match(line, m, sg)) fail("malformed SG_");
+      DbcSignal s;
+      s.name = m[1].str();
+      s.start_bit = static_cast<unsigned>(std::stoul(m[2].str()));
+      s.length = static_cast<unsigned>(std::stoul(m[3].str()));
+      s.little_endian = m[4].str() == "1";
+      s.is_signed = m[5].str() == "-";
+      s.factor = std::stod(m[6].str());
+      s.offset = std::stod(m[7].str());
+      s.min = std::stod(m[8].str());
+      s.max = std::stod(m[9].str());
+      s.unit = m[10].str();
+      s.receivers = m[11].str();
+      dbc.messages.back().signals.push_back(std::move(s));
+    }
+  }
+  return dbc;
+}
+
+Dbc load_dbc(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file.string() + ": cannot open DBC file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return parse_dbc(text.str());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(file.string() + ": " + e.what());
+  }
+}
+
+}  // namespace platoon::can
