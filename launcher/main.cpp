@@ -9,6 +9,7 @@
 #include "platoon/dds/app_main.hpp"
 #include "platoon/launcher/inject.hpp"
 #include "platoon/launcher/profiles_browser.hpp"
+#include "platoon/launcher/recording.hpp"
 #include "platoon/launcher/run_platoon.hpp"
 #include "platoon/launcher/summary.hpp"
 
@@ -55,6 +56,13 @@ int main(int argc, char** argv) {
                          ->check(CLI::Range(0, 230));
   run_cmd->add_flag("--no-progress", no_progress, "no progress line");
   run_cmd
+      ->add_option("--dds-config", run.dds_config_file,
+                   "Cyclone XML for every process (default: loopback only)")
+      ->check(CLI::ExistingFile);
+  run_cmd->add_option("--wrap", run.wrap,
+                      "command prefix for each child; {child} is emulator or agent-<i>, e.g. "
+                      "'ip netns exec ns-{child}'");
+  run_cmd
       ->add_option("--stall-timeout", run.stall_timeout_s,
                    "fail when nothing is recorded for this many seconds")
       ->capture_default_str();
@@ -63,6 +71,19 @@ int main(int argc, char** argv) {
   CLI::App* validate_cmd =
       cli.add_subcommand("validate", "load and check scenario files; exit 2 on the first error");
   validate_cmd->add_option("scenarios", to_validate, "scenario files")->required();
+
+  launcher::RecordOptions record;
+  std::string record_dds_config;
+  CLI::App* record_cmd = cli.add_subcommand(
+      "record",
+      "record a platoon started elsewhere (e.g. docker compose; its emulator must run "
+      "with --expect-recorders 1) and write DIR/{states.csv, links.csv, summary.json}");
+  record_cmd->add_option("scenario", record.scenario_file, "the scenario the platoon runs")
+      ->required();
+  record_cmd->add_option("--out", record.out_dir, "output directory")->required();
+  dds::add_dds_options(*record_cmd, record.domain_id, record_dds_config);
+  record_cmd->add_option("--timeout", record.timeout_s, "seconds to wait for the run to finish")
+      ->capture_default_str();
 
   std::string simulate_scenario, simulate_out;
   CLI::App* simulate_cmd =
@@ -123,6 +144,10 @@ int main(int argc, char** argv) {
       run.bin_dir = own_directory();
       return launcher::run_platoon(run);
     }
+    if (*record_cmd) {
+      record.dds_config_xml = dds::dds_config(record_dds_config);
+      return launcher::record_platoon(record);
+    }
     if (*inject_cmd) {
       inject.profile_file = inject_file;
       if (*link_opt) inject.target = launcher::parse_link_target(inject_link);
@@ -155,15 +180,16 @@ int main(int argc, char** argv) {
     }
     const core::Scenario scenario = core::load_scenario(simulate_scenario);
     const auto start = std::chrono::steady_clock::now();
-    core::RunRecord record = core::simulate_in_process(scenario);
+    core::RunRecord reference = core::simulate_in_process(scenario);
     launcher::RunTiming timing;  // one process: no start-up to speak of
     timing.wall_seconds = timing.stepping_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const std::filesystem::path out(simulate_out);
     std::filesystem::create_directories(out);
-    const auto summary = launcher::make_summary(scenario, record.states, record.links, timing);
-    core::write_states_csv(out / "states.csv", std::move(record.states));
-    core::write_links_csv(out / "links.csv", std::move(record.links));
+    const auto summary =
+        launcher::make_summary(scenario, reference.states, reference.links, timing);
+    core::write_states_csv(out / "states.csv", std::move(reference.states));
+    core::write_links_csv(out / "links.csv", std::move(reference.links));
     std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
     std::cout << launcher::human_summary(summary) << "\n";
     return 0;

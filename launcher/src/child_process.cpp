@@ -31,7 +31,7 @@ namespace {
   args.reserve(argv.size() + 1);
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  execv(args[0], args.data());
+  execvp(args[0], args.data());  // PATH lookup for a bare name (e.g. a --wrap prefix)
   constexpr std::string_view kMessage = "exec failed: ";
   [[maybe_unused]] auto w1 = write(STDERR_FILENO, kMessage.data(), kMessage.size());
   const char* reason = strerror(errno);

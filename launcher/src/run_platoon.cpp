@@ -15,6 +15,7 @@
 #include "platoon/dds/stop_signal.hpp"
 #include "platoon/launcher/child_process.hpp"
 #include "platoon/launcher/recorder.hpp"
+#include "platoon/launcher/recording.hpp"
 #include "platoon/launcher/summary.hpp"
 
 namespace platoon::launcher {
@@ -40,6 +41,22 @@ std::string tail_of(const std::filesystem::path& file, std::size_t lines) {
   return out;
 }
 
+// `wrap` is a command prefix in which {child} names the child ("emulator",
+// "agent-3"), e.g. "ip netns exec ns-{child}".
+std::vector<std::string> wrapped(const std::string& wrap, const std::string& child,
+                                 std::vector<std::string> argv) {
+  std::vector<std::string> out;
+  std::istringstream words(wrap);
+  for (std::string word; words >> word;) {
+    for (std::size_t at; (at = word.find("{child}")) != std::string::npos;) {
+      word.replace(at, 7, child);
+    }
+    out.push_back(word);
+  }
+  out.insert(out.end(), argv.begin(), argv.end());
+  return out;
+}
+
 std::vector<ChildProcess> start_children(const RunOptions& options, const core::Scenario& scenario,
                                          std::uint32_t domain_id,
                                          const std::filesystem::path& dds_config_file) {
@@ -56,7 +73,8 @@ std::vector<ChildProcess> start_children(const RunOptions& options, const core::
   emulator.insert(emulator.end(), dds_args.begin(), dds_args.end());
   if (options.seed) emulator.insert(emulator.end(), {"--seed", std::to_string(*options.seed)});
   if (options.clock) emulator.insert(emulator.end(), {"--clock", core::to_string(*options.clock)});
-  children.emplace_back("channel-emulator", emulator, logs / "channel-emulator.log");
+  children.emplace_back("channel-emulator", wrapped(options.wrap, "emulator", emulator),
+                        logs / "channel-emulator.log");
 
   for (unsigned i = 0; i < scenario.vehicles; ++i) {
     std::vector<std::string> agent = {(options.bin_dir / "vehicle-agent").string(),
@@ -68,7 +86,8 @@ std::vector<ChildProcess> start_children(const RunOptions& options, const core::
                                       "1"};
     agent.insert(agent.end(), dds_args.begin(), dds_args.end());
     const std::string name = fmt::format("vehicle-agent {}", i);
-    children.emplace_back(name, agent, logs / fmt::format("vehicle-agent-{}.log", i));
+    children.emplace_back(name, wrapped(options.wrap, fmt::format("agent-{}", i), agent),
+                          logs / fmt::format("vehicle-agent-{}.log", i));
   }
   return children;
 }
@@ -84,15 +103,16 @@ int run_platoon(const RunOptions& options) {
   if (options.seed) scenario.seed = *options.seed;
   if (options.clock) scenario.clock = *options.clock;
   const std::uint32_t steps = scenario.steps();
-  const std::size_t expected_states = static_cast<std::size_t>(steps) * scenario.vehicles;
-  const std::size_t expected_links = static_cast<std::size_t>(steps) * scenario.links().size();
+  const ExpectedRecords expected = expected_records(scenario);
 
   std::filesystem::create_directories(options.out_dir);
   // Loopback only. The domain is the run's own, so the participant indices
   // Cyclone probes need only cover this run's processes (N agents, the
   // emulator, this recorder) and a few observers; a tighter range makes
   // unicast discovery faster.
-  const std::string xml = dds::loopback_config_xml(scenario.vehicles + 12);
+  const std::string xml = options.dds_config_file.empty()
+                              ? dds::loopback_config_xml(scenario.vehicles + 12)
+                              : dds::read_config_file(options.dds_config_file);
   const std::filesystem::path dds_config_file = options.out_dir / "cyclonedds.xml";
   write_text(dds_config_file, xml);
   const std::uint32_t domain_id =
@@ -111,13 +131,12 @@ int run_platoon(const RunOptions& options) {
   const bool tty = isatty(STDERR_FILENO) != 0;
   std::size_t last_progress_decile = 0;
   auto last_sample = SteadyClock::now();
-  std::optional<SteadyClock::time_point> first_step_at, last_step_at;
+  StepClock steps_clock;
 
   for (;;) {
     if (recorder.poll(std::chrono::milliseconds(50)) > 0) {
       last_sample = SteadyClock::now();
-      if (!first_step_at && !recorder.states().empty()) first_step_at = last_sample;
-      if (!last_step_at && recorder.states().size() == expected_states) last_step_at = last_sample;
+      steps_clock.note(recorder, expected.states);
     }
     if (int sig = dds::stop_signal()) {
       terminate_all(children);
@@ -160,47 +179,7 @@ int run_platoon(const RunOptions& options) {
       return 1;
     }
   }
-  // Every writer waited for acknowledgements before exiting, so what is
-  // missing now is really missing; allow a moment for the last takes.
-  const auto drain_deadline = SteadyClock::now() + std::chrono::seconds(2);
-  while ((recorder.states().size() < expected_states || recorder.links().size() < expected_links ||
-          !recorder.status() || recorder.status()->phase != platoon_wire_PHASE_FINISHED) &&
-         SteadyClock::now() < drain_deadline) {
-    recorder.poll(std::chrono::milliseconds(20));
-  }
-  const auto seconds = [](SteadyClock::duration d) {
-    return std::chrono::duration<double>(d).count();
-  };
-  RunTiming timing;
-  timing.wall_seconds = seconds(SteadyClock::now() - wall_start);
-  if (first_step_at) timing.startup_seconds = seconds(*first_step_at - wall_start);
-  if (first_step_at && last_step_at)
-    timing.stepping_seconds = seconds(*last_step_at - *first_step_at);
   if (options.progress && tty) std::cerr << "\n";
-  if (recorder.states().size() != expected_states || recorder.links().size() != expected_links) {
-    std::cerr << fmt::format(
-        "platoon: run failed: recorded {} of {} vehicle states and {} of {} "
-        "link events\n",
-        recorder.states().size(), expected_states, recorder.links().size(), expected_links);
-    return 1;
-  }
-  const LinkAccounting a = account(recorder.links());
-  if (!recorder.status() || recorder.status()->phase != platoon_wire_PHASE_FINISHED ||
-      recorder.status()->tx != a.tx || recorder.status()->unmodeled != a.unmodeled) {
-    std::cerr << "platoon: run failed: the emulator's final accounting does not match the "
-                 "recorded link events\n";
-    return 1;
-  }
-
-  std::vector<core::StateRow> states = recorder.take_states();
-  std::vector<core::LinkRow> links = recorder.take_links();
-  const nlohmann::ordered_json summary =
-      make_summary(scenario, states, links, timing, recorder.profile_switches());
-  core::write_states_csv(options.out_dir / "states.csv", std::move(states));
-  core::write_links_csv(options.out_dir / "links.csv", std::move(links));
-  write_text(options.out_dir / "summary.json", summary.dump(2) + "\n");
-  std::cout << human_summary(summary) << "\n  results in " << options.out_dir.string() << "\n";
-  return 0;
+  return finish_recording(recorder, scenario, options.out_dir, wall_start, steps_clock);
 }
-
 }  // namespace platoon::launcher

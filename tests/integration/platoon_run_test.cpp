@@ -3,6 +3,7 @@
 // its own so that ctest can run them in parallel.
 #include <gtest/gtest.h>
 #include <signal.h>
+#include <sys/wait.h>
 
 #include <map>
 #include <nlohmann/json.hpp>
@@ -229,6 +230,51 @@ TEST(PlatoonRun, RealtimeClockPacesTheRunAndAccountsForEveryBsm) {
   EXPECT_EQ(s["tx"].get<std::uint64_t>(), s["delivered"].get<std::uint64_t>() +
                                               s["erased"].get<std::uint64_t>() +
                                               s["unmodeled_loss"].get<std::uint64_t>());
+}
+
+}  // namespace
+}  // namespace platoon::test
+
+namespace platoon::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+// What docker compose does: the processes are started by someone else and
+// `platoon record` joins them; the result is the same run.
+TEST(PlatoonRecord, RecordsAPlatoonStartedElsewhereIdenticallyToTheReference) {
+  TempDir dir("record");
+  const std::string domain = "114";
+  const std::string scenario = (kSourceDir / "scenarios" / "worst.textproto").string();
+  launcher::ChildProcess recorder(
+      "record",
+      {(kBinDir / "platoon").string(), "record", scenario, "--out", (dir.path() / "out").string(),
+       "--domain", domain, "--timeout", "120"},
+      dir.path() / "record.log");
+  std::vector<launcher::ChildProcess> processes;
+  processes.emplace_back(
+      "emulator",
+      std::vector<std::string>{(kBinDir / "channel-emulator").string(), "--scenario", scenario,
+                               "--domain", domain, "--expect-recorders", "1"},
+      dir.path() / "emulator.log");
+  for (int i = 0; i < 5; ++i) {
+    processes.emplace_back("agent",
+                           std::vector<std::string>{
+                               (kBinDir / "vehicle-agent").string(), "--scenario", scenario, "--id",
+                               std::to_string(i), "--domain", domain, "--expect-recorders", "1"},
+                           dir.path() / ("agent-" + std::to_string(i) + ".log"));
+  }
+  std::optional<int> status;
+  for (int i = 0; i < 1200 && !(status = recorder.poll()); ++i) std::this_thread::sleep_for(100ms);
+  ASSERT_TRUE(status && WIFEXITED(*status) && WEXITSTATUS(*status) == 0)
+      << read_file(dir.path() / "record.log");
+  const CommandResult ref = run_command({(kBinDir / "platoon").string(), "simulate", scenario,
+                                         "--out", (dir.path() / "ref").string()},
+                                        120s, dir.path() / "ref.log");
+  ASSERT_EQ(ref.exit_code, 0);
+  for (const char* file : {"states.csv", "links.csv"}) {
+    EXPECT_EQ(read_file(dir.path() / "out" / file), read_file(dir.path() / "ref" / file)) << file;
+  }
 }
 
 }  // namespace

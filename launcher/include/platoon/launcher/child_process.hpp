@@ -14,7 +14,8 @@ namespace platoon::launcher {
 
 class ChildProcess {
  public:
-  // argv[0] is the executable path. Throws std::system_error if fork fails.
+  // argv[0] is the executable (a bare name is looked up in PATH). Throws
+  // std::system_error if fork fails.
   ChildProcess(std::string name, const std::vector<std::string>& argv,
                const std::filesystem::path& log_file);
   ~ChildProcess();

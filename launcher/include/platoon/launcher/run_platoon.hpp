@@ -21,6 +21,11 @@ struct RunOptions {
   std::filesystem::path bin_dir;           // where channel-emulator and vehicle-agent are
   bool progress = true;                    // progress line on stderr
   unsigned stall_timeout_s = 60;           // no sample for this long fails the run
+  // Cyclone XML for every process of the run (default: loopback only).
+  std::filesystem::path dds_config_file;
+  // Command prefix for each child, {child} -> "emulator" / "agent-<i>"; e.g.
+  // "ip netns exec ns-{child}" runs every process in a namespace of its own.
+  std::string wrap;
 };
 
 // 0 on success, 1 when the run failed (message already printed), 128+signal.
