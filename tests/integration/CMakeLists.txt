@@ -7,5 +7,22 @@ target_compile_definitions(integration_tests PRIVATE
   PLATOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PLATOON_BIN_DIR="$<TARGET_FILE_DIR:platoon>")
 add_dependencies(integration_tests platoon channel-emulator vehicle-agent)
-gtest_discover_tests(integration_tests TEST_PREFIX "integration." PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60
-                     TIMEOUT 600)
+# Tests on the realtime clock run alone: a lockstep run beside them takes
+# both cores and makes their agents miss 100 ms ticks.
+gtest_discover_tests(integration_tests TEST_PREFIX "integration." TEST_FILTER "-*Realtime*"
+                     PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60 TIMEOUT 600)
+gtest_discover_tests(integration_tests TEST_PREFIX "integration." TEST_FILTER "*Realtime*"
+                     PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60 TIMEOUT 600
+                     RUN_SERIAL TRUE)
+
+
+# Faults survived by the real processes (label "faults").
+add_executable(fault_tests fault_test.cpp process_support.cpp)
+target_link_libraries(fault_tests PRIVATE platoon::launcher platoon::core
+                      nlohmann_json::nlohmann_json GTest::gtest_main platoon::warnings)
+target_compile_definitions(fault_tests PRIVATE
+  PLATOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PLATOON_BIN_DIR="$<TARGET_FILE_DIR:platoon>")
+add_dependencies(fault_tests platoon channel-emulator vehicle-agent)
+gtest_discover_tests(fault_tests TEST_PREFIX "faults." PROPERTIES LABELS "faults;integration"
+                     DISCOVERY_TIMEOUT 60 TIMEOUT 600 RUN_SERIAL TRUE)

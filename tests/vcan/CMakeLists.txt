@@ -19,7 +19,10 @@ function(platoon_vcan_test name guest)
                    --timeout 480
                    --bins ${PLATOON_VCAN_BINS})
   # The kernel download and the cache are shared: one VM test at a time.
-  set_tests_properties(${name} PROPERTIES LABELS vcan TIMEOUT 600 RESOURCE_LOCK vcan_cache)
+  # RUN_SERIAL: the guest runs realtime on emulated CPUs; sharing the host
+  # with other tests starves it (seen: 746 deadline misses, HIL gap lost).
+  set_tests_properties(${name} PROPERTIES LABELS vcan TIMEOUT 600 RESOURCE_LOCK vcan_cache
+                       RUN_SERIAL TRUE)
 endfunction()
 
 platoon_vcan_test(vcan.gateway guest_gateway.sh)

@@ -1,0 +1,226 @@
+#!/usr/bin/env bash
+# Checks docker/ without a Docker engine (ctest "docker.compose"):
+#  1. `docker-compose -f docker/docker-compose.yml config` accepts the file
+#     (docker-compose is installed with apt when missing);
+#  2. the committed compose file is `docker/generate-compose.sh 5`;
+#  3. every binary a service runs is built, every --option it passes is one
+#     that binary's --help lists, every path it names is made by the image
+#     (Dockerfile COPY from an existing source path, the volume, or the
+#     entrypoint), every ${VAR} it interpolates has a default and is
+#     documented, every environment variable it sets is read by the
+#     entrypoint;
+#  4. the DDS peers of the compose file are the address plan tests/netns uses,
+#     and render-dds-config.sh renders the template for them;
+#  5. the Dockerfile's build stage installs exactly scripts/debian-packages.txt
+#     (one apt-get install, fed by that file only) and its runtime stage
+#     exactly what docker/runtime-packages.sh derives from the built binaries,
+#     all of which are real, installed Debian packages.
+set -uo pipefail
+src="" bin=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --source-dir) src=$2; shift 2 ;;
+    --bin-dir) bin=$2; shift 2 ;;
+    *) echo "usage: $0 --source-dir DIR --bin-dir DIR" >&2; exit 2 ;;
+  esac
+done
+[ -n "$src" ] && [ -n "$bin" ] || { echo "usage: $0 --source-dir DIR --bin-dir DIR" >&2; exit 2; }
+fail() { echo "docker: FAIL: $*"; exit 1; }
+say() { echo "docker: $*"; }
+compose="$src/docker/docker-compose.yml"
+dockerfile="$src/docker/Dockerfile"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+# ---- 1. docker-compose config ----------------------------------------------
+if ! command -v docker-compose >/dev/null; then
+  say "installing docker-compose (apt)"
+  sudo_cmd=""; [ "$(id -u)" -eq 0 ] || sudo_cmd="sudo"
+  { $sudo_cmd apt-get update -qq &&
+    DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq --no-install-recommends docker-compose; } ||
+    fail "docker-compose is missing and apt-get install docker-compose failed"
+fi
+# Profiles on, so the optional services are checked too. No daemon is needed.
+COMPOSE_PROFILES=can,tools docker-compose -f "$compose" config > "$work/config.yml" 2> "$work/config.err" ||
+  fail "docker-compose config rejects $compose: $(cat "$work/config.err")"
+[ -s "$work/config.yml" ] || fail "docker-compose config printed nothing"
+say "docker-compose config: ok ($(docker-compose version --short 2>/dev/null))"
+
+# ---- 2. generated --------------------------------------------------------------
+"$src/docker/generate-compose.sh" 5 > "$work/generated.yml" || fail "generate-compose.sh 5 failed"
+diff -u "$compose" "$work/generated.yml" > "$work/generated.diff" ||
+  fail "docker/docker-compose.yml is not docker/generate-compose.sh 5 (regenerate it):
+$(head -40 "$work/generated.diff")"
+say "docker-compose.yml equals generate-compose.sh 5"
+
+# ---- 3. binaries, options, paths, variables --------------------------------
+py=/usr/bin/python3
+[ -x "$py" ] || py=$(command -v python3) || fail "no python3 (docker-compose depends on it)"
+"$py" - "$work/config.yml" "$compose" "$src" "$bin" "$dockerfile" <<'PY' || exit 1
+import os, re, subprocess, sys
+import yaml
+
+config_file, compose_file, src, bindir, dockerfile = sys.argv[1:]
+config = yaml.safe_load(open(config_file))
+raw = open(compose_file).read()
+errors = []
+
+def err(msg):
+    errors.append(msg)
+
+services = config.get("services", {})
+expected = {"channel-emulator", "recorder", "can-gateway", "tools"} | {f"agent-{i}" for i in range(5)}
+if set(services) != expected:
+    err(f"services {sorted(services)} != {sorted(expected)}")
+
+# Paths the image has: COPY destinations of the runtime stage, its volume,
+# and what the entrypoint writes.
+stages = re.split(r"(?m)^FROM ", open(dockerfile).read())
+runtime = stages[-1]
+image_paths = set()
+for m in re.finditer(r"(?m)^COPY (?!--from)(\S+) (\S+)$", runtime):
+    source, dest = m.group(1), m.group(2)
+    if not os.path.exists(os.path.join(src, source)):
+        err(f"Dockerfile COPY {source}: no such path in the source tree")
+    image_paths.add(dest.rstrip("/"))
+image_paths.add("/opt/platoon/bin")
+volume = re.search(r'(?m)^VOLUME \["([^"]+)"\]', runtime)
+if volume:
+    image_paths.add(volume.group(1))
+entrypoint = open(os.path.join(src, "docker/entrypoint.sh")).read()
+for made in ("/tmp/platoon/cyclonedds.xml", "/tmp/platoon/scenario.textproto"):
+    if made.rsplit("/", 1)[1] not in entrypoint:
+        err(f"the entrypoint does not make {made}")
+    image_paths.add(made)
+
+def in_image(path):
+    return any(path == p or path.startswith(p + "/") for p in image_paths)
+
+helps = {}
+def help_of(words):
+    key = tuple(words)
+    if key not in helps:
+        out = subprocess.run(words + ["--help"], capture_output=True, text=True, timeout=30)
+        if out.returncode != 0:
+            err(f"{' '.join(words)} --help exits {out.returncode}")
+        helps[key] = out.stdout + out.stderr
+    return helps[key]
+
+for name, svc in services.items():
+    cmd = svc.get("command")
+    if not isinstance(cmd, list) or not cmd:
+        err(f"{name}: command must be a list")
+        continue
+    exe = os.path.join(bindir, cmd[0])
+    if not os.access(exe, os.X_OK):
+        err(f"{name}: runs {cmd[0]}, not built in {bindir}")
+        continue
+    words = [exe]
+    if cmd[0] == "platoon" and len(cmd) > 1 and not cmd[1].startswith("-"):
+        words.append(cmd[1])
+    text = help_of(words)
+    for arg in cmd[1:]:
+        if arg.startswith("--"):
+            if not re.search(r"(^|[\s,])" + re.escape(arg) + r"\b", text):
+                err(f"{name}: {cmd[0]} has no option {arg} (per {' '.join([cmd[0]] + words[1:])} --help)")
+        elif arg.startswith("/"):
+            if not in_image(arg):
+                err(f"{name}: path {arg} is not made by the image")
+    if name != "can-gateway" and "platoon" not in svc.get("networks", {}):
+        err(f"{name}: not on the platoon network")
+    env = svc.get("environment", {})
+    for key in env:
+        if not re.search(r"\$\{?" + key + r"\b", entrypoint):
+            err(f"{name}: sets {key}, which the entrypoint does not read")
+    for vol in svc.get("volumes", []):
+        target = vol.get("target") if isinstance(vol, dict) else vol.split(":")[1]
+        if not in_image(target):
+            err(f"{name}: mounts at {target}, not a path of the image")
+
+# Interpolated variables: each has a default, is documented in the header
+# and in docker/README.md.
+readme = open(os.path.join(src, "docker/README.md")).read()
+header = "".join(l for l in raw.splitlines(True) if l.startswith("#"))
+variables = sorted(set(re.findall(r"\$\{([A-Z0-9_]+)", raw)))
+for var in variables:
+    if not re.search(r"\$\{" + var + r":-", raw):
+        err(f"${{{var}}} has no default")
+    documented = var if not re.match(r"PLATOON_AGENT_\d+_PLANT", var) else "PLATOON_AGENT_<i>_PLANT"
+    if documented not in header:
+        err(f"{var} is not documented in the compose file's header")
+    if documented not in readme:
+        err(f"{var} is not documented in docker/README.md")
+# Defaults that name files: they exist in the source tree (= the image).
+for var, default in re.findall(r"\$\{(PLATOON_[A-Z_]+):-([^}]*)\}", raw):
+    if default.endswith(".textproto") and not os.path.isfile(os.path.join(src, default)):
+        err(f"${{{var}}} defaults to {default}: no such file")
+
+# The build context and Dockerfile.
+for name, svc in services.items():
+    build = svc.get("build")
+    if not build:
+        err(f"{name}: no build")
+        continue
+    if os.path.realpath(os.path.join(build["context"], build["dockerfile"])) != os.path.realpath(dockerfile):
+        err(f"{name}: build does not name docker/Dockerfile")
+
+if errors:
+    print("docker: FAIL:\n  " + "\n  ".join(errors))
+    sys.exit(1)
+print(f"docker: {len(services)} services: binaries, options, paths and {len(variables)} variables ok")
+PY
+
+# ---- 4. DDS: the address plan of tests/netns ---------------------------------
+peers=$("$src/docker/generate-compose.sh" --peers 5)
+grep -q "PLATOON_DDS_PEERS: \"$peers\"" "$compose" || fail "the compose file's PLATOON_DDS_PEERS is not generate-compose.sh --peers 5 ($peers)"
+while read -r role address; do
+  service=$role; [ "$role" = emulator ] && service=channel-emulator
+  grep -A40 "^  $service:" "$compose" | grep -m1 "ipv4_address" | grep -q "ipv4_address: $address\$" ||
+    fail "$service is not at $address (the plan tests/netns uses)"
+done < <("$src/docker/generate-compose.sh" --addresses 5)
+"$src/docker/render-dds-config.sh" --interface eth0 --peers "$peers" > "$work/cyclonedds.xml" || fail "render-dds-config.sh failed"
+for p in $peers; do grep -q "<Peer address=\"$p\"/>" "$work/cyclonedds.xml" || fail "rendered config lacks peer $p"; done
+grep -q '<NetworkInterface name="eth0"/>' "$work/cyclonedds.xml" || fail "rendered config lacks the interface"
+grep -q '<AllowMulticast>false</AllowMulticast>' "$work/cyclonedds.xml" || fail "rendered config allows multicast"
+if grep -q '@[A-Z_]*@' "$work/cyclonedds.xml"; then fail "unrendered placeholder: $(grep '@[A-Z_]*@' "$work/cyclonedds.xml")"; fi
+if command -v xmllint >/dev/null; then xmllint --noout "$work/cyclonedds.xml" || fail "rendered config is not well-formed XML"; fi
+say "DDS: peers $peers, rendered configuration ok"
+
+# ---- 5. packages ---------------------------------------------------------------
+build_stage=$(awk '/^FROM /{n++} n==1' "$dockerfile")
+runtime_stage=$(awk '/^FROM /{n++} n==2' "$dockerfile")
+echo "$build_stage" | head -1 | grep -q '^FROM debian:bookworm AS build' || fail "the first stage is not 'FROM debian:bookworm AS build'"
+echo "$runtime_stage" | head -1 | grep -q '^FROM debian:bookworm-slim' || fail "the runtime stage is not debian:bookworm-slim"
+# RUN instructions joined over their continuation lines.
+join_runs() { sed -e ':a' -e '/\\$/N; s/\\\n//; ta' | grep '^RUN '; }
+installs=$(echo "$build_stage" | join_runs | grep -c 'apt-get install')
+[ "$installs" = 1 ] || fail "the build stage has $installs apt-get install instructions, want exactly 1"
+install_run=$(echo "$build_stage" | join_runs | grep 'apt-get install')
+echo "$build_stage" | grep -q '^COPY scripts/debian-packages.txt /tmp/debian-packages.txt$' ||
+  fail "the build stage does not COPY scripts/debian-packages.txt"
+echo "$install_run" | grep -q '/tmp/debian-packages.txt' || fail "the build stage's apt-get install is not fed by /tmp/debian-packages.txt"
+# No package named on the install line itself: after 'install', only options.
+extra=$(echo "$install_run" | sed -e 's/.*apt-get install//' -e 's/&&.*//' | tr ' ' '\n' | grep -v -e '^-' -e '^$' || true)
+[ -z "$extra" ] || fail "the build stage installs packages that are not in scripts/debian-packages.txt: $extra"
+# The filter the Dockerfile applies to the file gives the file's packages.
+filter=$(echo "$install_run" | grep -o "sed -e 's/#\.\*//' -e '/^\[\[:space:\]\]\*\$/d'") || fail "the build stage's filter of the package list changed; update this test"
+eval "$filter \"$src/scripts/debian-packages.txt\"" | sort > "$work/dockerfile-build-packages"
+grep -v -E '^[[:space:]]*(#|$)' "$src/scripts/debian-packages.txt" | sort > "$work/list-packages"
+diff "$work/list-packages" "$work/dockerfile-build-packages" || fail "the Dockerfile's build-stage packages differ from scripts/debian-packages.txt"
+say "build stage: exactly scripts/debian-packages.txt ($(wc -l < "$work/list-packages") packages)"
+
+echo "$runtime_stage" | join_runs | grep 'apt-get install' | grep -q '< /tmp/runtime-packages.txt' ||
+  fail "the runtime stage does not install /tmp/runtime-packages.txt"
+[ "$(echo "$runtime_stage" | join_runs | grep -c 'apt-get install')" = 1 ] || fail "the runtime stage installs more than runtime-packages.txt"
+copied=$(echo "$build_stage" | join_runs | grep -o 'cp build/release/bin/[^&]*/out/bin/' | tr -s ' ' | tr ' ' '\n' | sed -n 's#^build/release/bin/##p')
+[ -n "$copied" ] || fail "no binaries copied in the build stage"
+binaries=()
+for b in $copied; do [ -x "$bin/$b" ] || fail "the image ships $b, not built in $bin"; binaries+=("$bin/$b"); done
+"$src/docker/runtime-packages.sh" "${binaries[@]}" > "$work/runtime-packages" || fail "runtime-packages.sh failed"
+for p in $(cat "$work/runtime-packages"); do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || fail "runtime package $p is not an installed Debian package"
+done
+grep -q "$(tr '\n' ' ' < "$work/runtime-packages" | sed 's/ $//')" "$dockerfile" ||
+  fail "the Dockerfile's comment on the runtime packages is stale; it is now: $(tr '\n' ' ' < "$work/runtime-packages")"
+say "runtime stage: $(tr '\n' ' ' < "$work/runtime-packages")(docker/runtime-packages.sh of ${#binaries[@]} binaries)"
+say "PASS"

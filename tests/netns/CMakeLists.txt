@@ -1,0 +1,14 @@
+# Multi-host platoon on network namespaces (label "netns"): one namespace per
+# process on a bridge of its own, DDS discovery over it with the Cyclone
+# configuration the compose file uses (docker/cyclonedds.xml.in). Needs root
+# (or CAP_SYS_ADMIN + CAP_NET_ADMIN); skipped (77) only when the kernel has no
+# network namespaces. See netns_platoon.sh.
+add_test(NAME netns.worst
+         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/netns_platoon.sh"
+                 --bin-dir "$<TARGET_FILE_DIR:platoon>"
+                 --source-dir "${PROJECT_SOURCE_DIR}"
+                 --work-dir "${CMAKE_CURRENT_BINARY_DIR}/work"
+                 --scenario "${PROJECT_SOURCE_DIR}/scenarios/worst.textproto"
+                 --domain 140
+                 --timeout 240)
+set_tests_properties(netns.worst PROPERTIES LABELS netns TIMEOUT 300 SKIP_RETURN_CODE 77)
