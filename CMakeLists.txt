@@ -14,6 +14,7 @@ option(PLATOON_BUILD_TESTS "Build the test suite" ON)
 option(PLATOON_BUILD_BENCH "Build the benchmarks" ON)
 
 include(cmake/Warnings.cmake)
+include(cmake/Fuzz.cmake)
 
 find_package(CycloneDDS REQUIRED)
 find_package(Protobuf REQUIRED)

@@ -1,6 +1,7 @@
 #include "platoon/can/dbc.hpp"
 
 #include <fstream>
+#include <cmath>
 #include <regex>
 #include <sstream>
 #include <stdexcept>
@@ -30,6 +31,28 @@ Dbc parse_dbc(std::string_view text) {
   auto fail = [&](const std::string& what) {
     throw std::runtime_error("line " + std::to_string(number) + ": " + what + ": " + line);
   };
+  // The regexes only shape the fields; the numbers must still fit (a
+  // 23-digit id, a factor of 1e999 or "x" are refused as the header says).
+  auto integer = [&](const std::string& digits, const char* field) {
+    try {
+      std::size_t used = 0;
+      const unsigned long value = std::stoul(digits, &used);
+      if (used == digits.size() && value <= 0xFFFFFFFFul) return static_cast<std::uint32_t>(value);
+    } catch (const std::logic_error&) {
+    }
+    fail(std::string("bad ") + field + " '" + digits + "'");
+    return std::uint32_t{0};  // not reached: fail throws
+  };
+  auto real = [&](const std::string& literal, const char* field) {
+    try {
+      std::size_t used = 0;
+      const double value = std::stod(literal, &used);
+      if (used == literal.size() && std::isfinite(value)) return value;
+    } catch (const std::logic_error&) {
+    }
+    fail(std::string("bad ") + field + " '" + literal + "'");
+    return 0.0;  // not reached: fail throws
+  };
   while (std::getline(in, line)) {
     ++number;
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -37,9 +60,9 @@ Dbc parse_dbc(std::string_view text) {
     if (line.rfind("BO_ ", 0) == 0) {
       if (!std::regex_match(line, m, bo)) fail("malformed BO_");
       DbcMessage msg;
-      msg.id = static_cast<std::uint32_t>(std::stoul(m[1].str()));
+      msg.id = integer(m[1].str(), "message id");
       msg.name = m[2].str();
-      msg.dlc = static_cast<unsigned>(std::stoul(m[3].str()));
+      msg.dlc = integer(m[3].str(), "dlc");
       msg.sender = m[4].str();
       dbc.messages.push_back(std::move(msg));
     } else if (line.find("SG_ ") != std::string::npos && line.find("CM_") == std::string::npos) {
@@ -47,14 +70,14 @@ Dbc parse_dbc(std::string_view text) {
       if (!std::regex_match(line, m, sg)) fail("malformed SG_");
       DbcSignal s;
       s.name = m[1].str();
-      s.start_bit = static_cast<unsigned>(std::stoul(m[2].str()));
-      s.length = static_cast<unsigned>(std::stoul(m[3].str()));
+      s.start_bit = integer(m[2].str(), "start bit");
+      s.length = integer(m[3].str(), "length");
       s.little_endian = m[4].str() == "1";
       s.is_signed = m[5].str() == "-";
-      s.factor = std::stod(m[6].str());
-      s.offset = std::stod(m[7].str());
-      s.min = std::stod(m[8].str());
-      s.max = std::stod(m[9].str());
+      s.factor = real(m[6].str(), "factor");
+      s.offset = real(m[7].str(), "offset");
+      s.min = real(m[8].str(), "min");
+      s.max = real(m[9].str(), "max");
       s.unit = m[10].str();
       s.receivers = m[11].str();
       dbc.messages.back().signals.push_back(std::move(s));

@@ -205,6 +205,14 @@ TraceReplayModel load_trace(const cfg::TraceReplayChannel& in, const Context& ct
     const auto it = seen.find(LinkId{row.sender, row.receiver});
     if (it == seen.end()) continue;  // a link this scenario does not use
     auto& outcomes = it->second;
+    // A link needs a record at every step up to its last: with fewer records
+    // than that in the whole file some are missing (and the table must not be
+    // sized by a step a 2-line file can claim, up to 2^32).
+    if (row.step >= rows.size())
+      throw ConfigError(path.string(), fmt::format("line {}", i + 2),
+                        fmt::format("step {} of link {}: the trace has only {} records, so "
+                                    "earlier steps of this link have none",
+                                    row.step, link_name(it->first), rows.size()));
     if (outcomes.size() <= row.step) outcomes.resize(std::size_t{row.step} + 1);
     if (outcomes[row.step])
       throw ConfigError(

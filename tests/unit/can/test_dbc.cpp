@@ -130,6 +130,20 @@ TEST(Dbc, ParserRejectsMalformedLines) {
   EXPECT_THROW(parse_dbc(" SG_ A : 0|16@1- (0.1,0) [0|1] \"\" X\n"), std::runtime_error);
   EXPECT_THROW(parse_dbc("BO_ 256 X: 8 GW\n SG_ A : 0|16@1* (0.1,0) [0|1] \"\" X\n"),
                std::runtime_error);
+  // Found by fuzzing: numbers the line pattern accepts but that do not fit.
+  for (const char* bad : {"BO_ 25600000000000000000000 X: 8 GW\n",
+                          "BO_ 256 X: 8 GW\n SG_ A : 0|16@1- (x,0) [0|1] \"\" X\n",
+                          "BO_ 256 X: 8 GW\n SG_ A : 0|16@1- (1e999,0) [0|1] \"\" X\n",
+                          "BO_ 256 X: 8 GW\n SG_ A : 0|16@1- (0.1,0) [0|1x] \"\" X\n"}) {
+    try {
+      parse_dbc(bad);
+      ADD_FAILURE() << "accepted: " << bad;
+    } catch (const std::runtime_error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("line ", 0), 0u) << e.what();
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "not a runtime_error: " << e.what();
+    }
+  }
   const Dbc ok = parse_dbc("BO_ 256 X: 8 GW\n SG_ A : 3|5@0+ (0.5,-2) [-2|13.5] \"m\" ECU\n");
   ASSERT_EQ(ok.messages.size(), 1u);
   const DbcSignal& s = ok.messages[0].signals[0];

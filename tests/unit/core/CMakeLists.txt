@@ -14,4 +14,5 @@ platoon_unit_test(core_tests
     test_channel_world.cpp
     test_congestion_control.cpp
     test_profile_switch.cpp
+    test_trace_bounds.cpp
   LIBS platoon::core Boost::headers)
