@@ -1,11 +1,14 @@
 #include "platoon/launcher/run_platoon.hpp"
 
 #include <fmt/format.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <deque>
 #include <fstream>
 #include <iostream>
@@ -92,6 +95,21 @@ std::vector<ChildProcess> start_children(const RunOptions& options, const core::
   return children;
 }
 
+// Realtime runs answer a 100 ms tick: a busy host must not deschedule the
+// platoon for that long. Best effort (lowering nice needs privileges).
+void raise_priority(const std::vector<ChildProcess>& children) {
+  constexpr int kNice = -10;
+  for (const ChildProcess& child : children) {
+    if (setpriority(PRIO_PROCESS, static_cast<id_t>(child.pid()), kNice) != 0) {
+      std::cerr << fmt::format(
+          "[platoon] realtime: cannot raise the priority of {} ({}); "
+          "deadline misses are more likely on a busy host\n",
+          child.name(), std::strerror(errno));
+      return;
+    }
+  }
+}
+
 void terminate_all(std::vector<ChildProcess>& children) {
   for (ChildProcess& child : children) child.terminate();
 }
@@ -128,6 +146,7 @@ int run_platoon(const RunOptions& options) {
   const auto wall_start = SteadyClock::now();
   std::vector<ChildProcess> children =
       start_children(options, scenario, domain_id, dds_config_file);
+  if (scenario.clock == core::Clock::Realtime) raise_priority(children);
   const bool tty = isatty(STDERR_FILENO) != 0;
   std::size_t last_progress_decile = 0;
   auto last_sample = SteadyClock::now();
