@@ -1,1 +1,37 @@
-# (being written)
+# platoon::analyzer: MJLS mean-square stability engine (DESIGN.md s5) and the
+# `analyzer` command line tool. The engine needs nothing from the rest of the
+# project; only the optional `analyzer stability SCENARIO` subcommand uses the
+# core library's scenario loader.
+find_package(spectra REQUIRED CONFIG PATHS /usr/share/spectra/cmake)
+
+add_library(platoon_analyzer STATIC
+  src/markov_chain.cpp
+  src/link_chain.cpp
+  src/mjls.cpp
+  src/mixing.cpp
+  src/second_moment.cpp
+  src/structure.cpp
+  src/platoon_model.cpp
+  src/drop_variant.cpp
+  src/epsilon_sweep.cpp
+  src/case_file.cpp
+  src/commands.cpp)
+target_include_directories(platoon_analyzer PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+# Eigen and Spectra are imported targets, so their headers are SYSTEM includes
+# and their warnings do not trip -Werror.
+target_link_libraries(platoon_analyzer
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE Spectra::Spectra Threads::Threads fmt::fmt platoon::warnings)
+add_library(platoon::analyzer ALIAS platoon_analyzer)
+
+# `analyzer stability SCENARIO` reads scenario files with the core library;
+# kept out of platoon_analyzer so that the engine does not depend on core.
+add_library(platoon_analyzer_scenario STATIC src/scenario_stability.cpp)
+target_link_libraries(platoon_analyzer_scenario
+  PUBLIC platoon::analyzer
+  PRIVATE platoon::core fmt::fmt platoon::warnings)
+add_library(platoon::analyzer_scenario ALIAS platoon_analyzer_scenario)
+
+add_executable(analyzer main.cpp)
+target_link_libraries(analyzer PRIVATE platoon::analyzer platoon::analyzer_scenario CLI11::CLI11
+                      fmt::fmt platoon::warnings)

@@ -1,1 +1,62 @@
-# (being written)
+# Unit tests of platoon::analyzer (the MJLS engine) and of the analyzer CLI.
+platoon_unit_test(analyzer_tests
+  SOURCES
+    test_markov_chain.cpp
+    test_link_chain.cpp
+    test_second_moment.cpp
+    test_platoon_model.cpp
+    test_drop_variant.cpp
+    test_epsilon_sweep.cpp
+    test_case_file.cpp
+    test_commands.cpp
+  LIBS platoon::analyzer)
+
+# The literal dense reference for the paper's N = 5 platoon: S is 4096 x 4096
+# and Eigen's dense eigensolver needs minutes, so it is labelled "slow".
+add_executable(analyzer_slow_tests test_slow_dense.cpp)
+target_link_libraries(analyzer_slow_tests PRIVATE platoon::analyzer GTest::gtest_main platoon::warnings)
+add_test(NAME analyzer_slow_tests.dense_n5 COMMAND analyzer_slow_tests)
+set_tests_properties(analyzer_slow_tests.dense_n5 PROPERTIES LABELS slow TIMEOUT 3600)
+
+# CLI: exit codes and messages. Regexes are joined with "@@"; they must not
+# contain square brackets (CMake does not split lists inside them).
+set(data "${CMAKE_CURRENT_SOURCE_DIR}/data")
+function(analyzer_cli_test name args code regex)
+  add_test(NAME analyzer_cli.${name}
+           COMMAND ${CMAKE_COMMAND} -DANALYZER=$<TARGET_FILE:analyzer> "-DARGS=${args}"
+                   -DEXPECT_CODE=${code} "-DEXPECT_REGEX=${regex}"
+                   -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.cmake)
+  set_tests_properties(analyzer_cli.${name} PROPERTIES LABELS unit)
+endfunction()
+
+analyzer_cli_test(row_sum "mjls --case ${data}/bad_row_sum.json" 2
+  "bad_row_sum.json: P\\[2\\]: row sums to 0.9, must be 1 within 1e-09")
+analyzer_cli_test(non_square "mjls --case ${data}/non_square.json" 2
+  "non_square.json: A\\[1\\]: 2x3, must be square")
+analyzer_cli_test(wrong_size "mjls --case ${data}/wrong_size.json" 2
+  "wrong_size.json: P: 3x3, must be 2x2")
+analyzer_cli_test(nan "mjls --case ${data}/nan.json" 2 "nan.json: invalid JSON")
+analyzer_cli_test(bad_link "drop-variant --case ${data}/bad_link.json" 2
+  "bad_link.json: links\\[0\\]: p_dd \\+ p_du = 0.9, must be 1")
+analyzer_cli_test(missing_file "mjls --case ${data}/does_not_exist.json" 2 "does_not_exist.json: cannot open file")
+analyzer_cli_test(bad_option "mjls --case ${data}/generic.json --method fastest" 2 "method")
+analyzer_cli_test(platoon "mjls --case ${data}/platoon5.json" 0
+  "\"rho_S\": 0.9025,@@\"R2\": 0\\.9@@\"stable\": true@@\"method\": \"triangular\\+@@\"certificate\"@@\"pi\": .@@\"modes\": 64,")
+analyzer_cli_test(generic "mjls --case ${data}/generic.json" 0
+  "\"rho_S\": 1\\.0681@@\"stable\": false@@\"method\": \"dense\"@@\"pi\": .")
+analyzer_cli_test(drop_variant "drop-variant --case ${data}/fast_switching.json" 0
+  "\"n0\": [2-9]@@\"proposition_applies\": true@@\"slowdown_vs_bernoulli\": [0-9]")
+analyzer_cli_test(epsilon_sweep "epsilon-sweep --steps 21" 0
+  "eps,rho_markov,r2@@crossing: eps = 0\\.56")
+analyzer_cli_test(epsilon_sweep_csv "epsilon-sweep --steps 11 --out sweep.csv" 0 "\"crossings\"@@\"epsilon\": 0\\.56")
+analyzer_cli_test(epsilon_bad_link "epsilon-sweep --link 0.5 0.6 0.5 0.5" 2 "--link")
+
+# `analyzer stability SCENARIO` (core's scenario loader and profiles).
+analyzer_cli_test(stability "stability ${PROJECT_SOURCE_DIR}/scenarios/best.textproto" 0
+  "\"channel\": \"ipg_markov\"@@\"ipg_chain\": \"gilbert\"@@\"rho_S\": 0.9025,@@\"stable\": true")
+analyzer_cli_test(stability_sweep
+  "stability ${PROJECT_SOURCE_DIR}/scenarios/worst.textproto --sweep --profiles ${PROJECT_SOURCE_DIR}/profiles --kp 40 --kd 4"
+  0 "\"sweep\"@@\"density\": \"high\"@@\"congestion_control\": true@@\"rho_link_driven\"")
+analyzer_cli_test(stability_bad_scenario "stability ${data}/bad_scenario.textproto" 2
+  "bad_scenario.textproto: channel.iid.loss_probability: must be a probability")

@@ -1,0 +1,45 @@
+#pragma once
+// `analyzer stability SCENARIO`: the MJLS of a scenario file (core's loader)
+// and a sweep over desired gap x density x Base/CC with the IPG profiles.
+//
+// Each comm link (sender j -> receiver i) gets the chain of the scenario's
+// channel at the nominal distance (i - j) * desired_gap_m:
+//   ideal            -> always up;
+//   iid (loss p)     -> Gilbert chain with p_du = p_uu = 1 - p;
+//   Gilbert-Elliott  -> the exact 4-state chain on (good/bad, delivered),
+//                       transition first, then the loss draw, as the emulator;
+//   IPG Markov       -> the table nearest that distance, as the exact
+//                       55-state lifted chain ("lifted") or its first-order
+//                       fit ("gilbert");
+//   trace replay     -> rejected (no Markov model; estimate a TPM first).
+// The lifted chains are exact but slow: their deterministic countdown states
+// crowd the spectrum of T near rho (N = 5 "worst": ~35 s, 2000 operator
+// applications on 110k modes), so the Gilbert fit is the default (ms).
+// Not modelled (reported as notes): scheduled profile switches, congestion
+// control of the packet-level models (its effect is inside IPG tables).
+// This part links platoon::core, so it lives in its own library target.
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "platoon/analyzer/commands.hpp"
+
+namespace platoon::analyzer {
+
+enum class IpgChainKind { Lifted, Gilbert };
+
+struct StabilityOptions {
+  IpgChainKind ipg_chain = IpgChainKind::Gilbert;  // lifted is exact but slow (see below)
+  bool sweep = false;
+  std::filesystem::path profiles_dir = "profiles";  // <density>-<base|cc>.textproto
+  IpgChainKind sweep_chain = IpgChainKind::Gilbert;  // 42 cases: the fit keeps it fast
+  std::optional<double> kp, kd;  // override the scenario's gains
+  MjlsCommandOptions mjls;
+};
+
+// Throws InputError (file, field, reason) for scenario or profile problems.
+nlohmann::ordered_json stability_report(const std::filesystem::path& scenario,
+                                        const StabilityOptions& options = {});
+
+}  // namespace platoon::analyzer

@@ -1,0 +1,206 @@
+// analyzer: command line front end of platoon::analyzer.
+// Exit codes: 0 success, 2 bad input (file, field and reason on stderr),
+// 1 any other failure.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <fstream>
+#include <iostream>
+
+#include "platoon/analyzer/case_file.hpp"
+#include "platoon/analyzer/commands.hpp"
+#include "platoon/analyzer/epsilon_sweep.hpp"
+#include "platoon/analyzer/scenario_stability.hpp"
+
+namespace {
+
+using namespace platoon::analyzer;
+
+constexpr int kBadInput = 2;
+
+struct CaseArgs {
+  std::string file;
+  bool no_decompose = false;
+  bool no_lump = false;
+  std::string method = "auto";
+
+  void add_to(CLI::App& command) {
+    command.add_option("--case", file, "case file (JSON, see case_file.hpp)")->required();
+    command.add_flag("--no-decompose", no_decompose,
+                     "solve the whole operator instead of its triangular blocks");
+    command.add_flag("--no-lump", no_lump, "do not merge links with identical chains");
+    command.add_option("--method", method, "eigensolver: auto, dense or krylov")
+        ->check(CLI::IsMember({"auto", "dense", "krylov"}));
+  }
+
+  MjlsCommandOptions options() const {
+    MjlsCommandOptions o;
+    o.decompose = !no_decompose;
+    o.platoon.blocks.lump_identical_links = !no_lump;
+    o.platoon.solver.method = method == "dense"    ? SolverMethod::Dense
+                              : method == "krylov" ? SolverMethod::Krylov
+                                                   : SolverMethod::Automatic;
+    return o;
+  }
+};
+
+struct SweepArgs {
+  double from = 0.0;
+  double to = 1.0;
+  int steps = 101;
+  std::string out;
+  std::vector<double> link;
+  unsigned vehicles = 5;
+  std::string topology = "APLF";
+
+  void add_to(CLI::App& command) {
+    command.add_option("--from", from, "first eps")->capture_default_str();
+    command.add_option("--to", to, "last eps")->capture_default_str();
+    command.add_option("--steps", steps, "number of eps values")->capture_default_str();
+    command.add_option("--out", out, "CSV file (eps,rho_markov,r2); stdout if not given");
+    command.add_option("--link", link, "p_dd p_du p_ud p_uu of every comm link (default 0.1 0.9 0.9 0.1)")
+        ->expected(4);
+    command.add_option("--vehicles", vehicles, "platoon size")->capture_default_str();
+    command.add_option("--topology", topology, "PF, PLF, APLF, TPF, BD or BDL")->capture_default_str();
+  }
+
+  ConsensusExample example() const {
+    ConsensusExample e;
+    e.vehicles = vehicles;
+    const auto t = topology_from_string(topology);
+    if (!t || *t == Topology::Custom) throw InputError("command line", "--topology", "unknown topology \"" + topology + "\"");
+    e.topology = *t;
+    if (!link.empty()) {
+      try {
+        (void)gilbert_chain({link[0], link[1], link[2], link[3]});
+      } catch (const std::invalid_argument& error) {
+        throw InputError("command line", "--link", error.what());
+      }
+      e.link = {link[0], link[1], link[2], link[3]};
+    }
+    return e;
+  }
+};
+
+int run_mjls(const CaseArgs& args) {
+  std::cout << mjls_report(load_case(args.file), args.options()).dump(2) << "\n";
+  return 0;
+}
+
+int run_drop_variant(const CaseArgs& args, unsigned max_n0) {
+  std::cout << drop_variant_report(load_case(args.file), max_n0, args.options()).dump(2) << "\n";
+  return 0;
+}
+
+int run_epsilon_sweep(const SweepArgs& args) {
+  const ConsensusExample example = args.example();
+  std::vector<SweepPoint> sweep;
+  try {
+    sweep = epsilon_sweep(example, args.from, args.to, args.steps);
+  } catch (const std::invalid_argument& error) {
+    throw InputError("command line", "--from/--to/--steps", error.what());
+  }
+  const auto crossings = find_crossings(example, sweep);
+  if (args.out.empty()) {
+    write_sweep_csv(std::cout, sweep);
+    for (const auto& c : crossings)
+      std::cerr << fmt::format("crossing: eps = {:.10g}, rho = {:.10g}\n", c.epsilon, c.rho);
+    return 0;
+  }
+  std::ofstream csv(args.out);
+  if (!csv) throw InputError(args.out, "", "cannot write file");
+  write_sweep_csv(csv, sweep);
+  const nlohmann::ordered_json summary{
+      {"csv", args.out},
+      {"vehicles", example.vehicles},
+      {"topology", to_string(example.topology)},
+      {"link", example.link.as_array()},
+      {"points", sweep.size()},
+      {"crossings", crossings_json(crossings)}};
+  std::cout << summary.dump(2) << "\n";
+  return 0;
+}
+
+struct StabilityArgs {
+  std::string scenario;
+  bool sweep = false;
+  std::string profiles = "profiles";
+  std::string chain = "gilbert";
+  std::string sweep_chain = "gilbert";
+  std::optional<double> kp, kd;
+
+  void add_to(CLI::App& command) {
+    command.add_option("SCENARIO", scenario, "scenario file (Protobuf text)")->required();
+    command.add_flag("--sweep", sweep, "also sweep gap 25..175 m x density x Base/CC");
+    command.add_option("--profiles", profiles, "directory of <density>-<base|cc>.textproto")
+        ->capture_default_str();
+    command.add_option("--chain", chain,
+                       "IPG links as their Gilbert fit (fast) or the exact lifted chain (slow: ~35 s for N = 5)")
+        ->check(CLI::IsMember({"lifted", "gilbert"}))
+        ->capture_default_str();
+    command.add_option("--sweep-chain", sweep_chain, "same, for the sweep")
+        ->check(CLI::IsMember({"lifted", "gilbert"}))
+        ->capture_default_str();
+    command.add_option("--kp", kp, "override the scenario's Kp");
+    command.add_option("--kd", kd, "override the scenario's Kd");
+  }
+};
+
+int run_stability(const StabilityArgs& args) {
+  StabilityOptions options;
+  options.sweep = args.sweep;
+  options.profiles_dir = args.profiles;
+  options.ipg_chain = args.chain == "lifted" ? IpgChainKind::Lifted : IpgChainKind::Gilbert;
+  options.sweep_chain = args.sweep_chain == "lifted" ? IpgChainKind::Lifted : IpgChainKind::Gilbert;
+  options.kp = args.kp;
+  options.kd = args.kd;
+  std::cout << stability_report(args.scenario, options).dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"platoon analyzer: mean-square stability of the platoon MJLS (DESIGN.md s5)"};
+  app.require_subcommand(1);
+
+  CaseArgs mjls_args;
+  auto* mjls = app.add_subcommand("mjls", "rho(S), R2, stationary law and certificate of a case file");
+  mjls_args.add_to(*mjls);
+
+  CaseArgs drop_args;
+  unsigned max_n0 = 200;
+  auto* drop = app.add_subcommand("drop-variant",
+                                  "Proposition 1: smallest n0 with rho(((P^n0)^T (x) I) D) < 1 and its rate price");
+  drop_args.add_to(*drop);
+  drop->add_option("--max-n0", max_n0, "search n0 = 1 .. this")->capture_default_str()->check(CLI::PositiveNumber);
+
+  SweepArgs sweep_args;
+  auto* sweep = app.add_subcommand("epsilon-sweep", "Sec. IV-E counterexample: Markov rho(S) and R2 over eps");
+  sweep_args.add_to(*sweep);
+
+  StabilityArgs stability_args;
+  auto* stability = app.add_subcommand("stability", "rho(S) and R2 of a scenario's channel (and a sweep)");
+  stability_args.add_to(*stability);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& error) {
+    const int code = app.exit(error);
+    return code == 0 ? 0 : kBadInput;
+  }
+
+  try {
+    if (mjls->parsed()) return run_mjls(mjls_args);
+    if (drop->parsed()) return run_drop_variant(drop_args, max_n0);
+    if (sweep->parsed()) return run_epsilon_sweep(sweep_args);
+    if (stability->parsed()) return run_stability(stability_args);
+  } catch (const InputError& error) {
+    std::cerr << "analyzer: " << error.what() << "\n";
+    return kBadInput;
+  } catch (const std::exception& error) {
+    std::cerr << "analyzer: error: " << error.what() << "\n";
+    return 1;
+  }
+  return 1;
+}
