@@ -94,11 +94,16 @@ std::size_t Recorder::poll(std::chrono::milliseconds timeout) {
     ++taken;
   });
   dds_->link_reader.take_each([&](const platoon_wire_LinkEventBatch& batch) {
+    ++taken;
+    if (last_link_step_ && batch.step <= *last_link_step_) {
+      ++repeated_link_batches_;
+      return;
+    }
+    last_link_step_ = batch.step;
     for (uint32_t i = 0; i < batch.events._length; ++i) {
       links_.push_back(wire::from_wire(batch.events._buffer[i]));
     }
     ++link_batches_;
-    ++taken;
   });
   dds_->status_reader.take_each([&](const platoon_wire_RunStatus& s) {
     status_ = s;

@@ -8,7 +8,9 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <set>
 #include <thread>
+#include <tuple>
 
 #include "platoon/core/records.hpp"
 #include "platoon/dds/participant.hpp"
@@ -230,9 +232,18 @@ TEST(ProfileInjection, RestartedEmulatorComesBackWithTheLastAcceptedProfile) {
       EXPECT_GE(row.profile_id, 1u);
     } else {
       EXPECT_EQ(row.profile_id, 0u);
+      // Every agent resends its last two Bsms to the new emulator, so the
+      // step it resumes at is decided with every sender's Bsm.
+      EXPECT_NE(row.outcome, core::LinkOutcome::Unmodeled) << "step " << row.step;
     }
   }
   EXPECT_GT(target_rows, 50u);
+  // One decision per link and step, across the restart.
+  std::set<std::tuple<std::uint32_t, unsigned, unsigned>> decided;
+  for (const core::LinkRow& row : recorder.links()) {
+    EXPECT_TRUE(decided.emplace(row.step, row.sender, row.receiver).second)
+        << "link " << row.sender << "->" << row.receiver << " recorded twice at step " << row.step;
+  }
   for (auto& agent : agents) agent.terminate();
   emulator->terminate();
 }

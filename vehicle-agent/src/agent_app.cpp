@@ -107,24 +107,31 @@ int AgentApp::run() {
     spdlog::info("vehicle {}: HIL plant, first feedback v={} m/s", id, feedback->v_mps);
   }
   std::uint32_t hil_stale = 0;
+  // The Bsm before the current one is kept for a restarted emulator: it may
+  // have to decide that step again for receivers the dead one never reached.
+  std::optional<core::BsmInfo> previous_bsm;
+  std::optional<core::BsmInfo> last_bsm;
+  auto write_bsm = [&](const core::BsmInfo& bsm) {
+    if (d.bsm_writer.write(dds::to_wire(bsm, scenario_.step_s)) < 0) ++write_errors;
+  };
   auto send_bsm = [&] {
     if (config_.extra_delay.count() > 0) std::this_thread::sleep_for(config_.extra_delay);
-    if (d.bsm_writer.write(dds::to_wire(vehicle.current_bsm(), scenario_.step_s)) < 0) {
-      ++write_errors;
-    }
+    previous_bsm = std::exchange(last_bsm, vehicle.current_bsm());
+    write_bsm(*last_bsm);
   };
   send_bsm();
   auto last_frame = Clock::now();
   std::uint32_t bsm_readers_seen = d.bsm_writer.total_matched();
   while (vehicle.step() < steps) {
-    // A restarted emulator has not seen our current Bsm (volatile QoS): send
-    // it again when a new Bsm reader appears. The dead emulator may still
-    // count as matched until its lease expires, so watch the total count.
+    // A restarted emulator has not seen our last two Bsms (volatile QoS):
+    // send them again when a new Bsm reader appears. The dead emulator may
+    // still count as matched until its lease expires, so watch the total count.
     if (const std::uint32_t seen = d.bsm_writer.total_matched(); seen > bsm_readers_seen) {
       bsm_readers_seen = seen;
-      spdlog::info("vehicle {}: a new Bsm reader appeared; resending the Bsm of step {}", id,
+      spdlog::info("vehicle {}: a new Bsm reader appeared; resending the Bsms up to step {}", id,
                    vehicle.step());
-      send_bsm();
+      if (previous_bsm) write_bsm(*previous_bsm);
+      write_bsm(*last_bsm);
       last_frame = Clock::now();
     }
     bool got_frame = false;
@@ -138,8 +145,10 @@ int AgentApp::run() {
       if (config_.plant == Plant::Can) {
         const std::uint32_t seq_before = feedback->seq;
         take_feedback();
-        if (feedback->seq != seq_before) last_feedback = Clock::now();
-        else ++hil_stale;
+        if (feedback->seq != seq_before)
+          last_feedback = Clock::now();
+        else
+          ++hil_stale;
         vehicle.set_measured(feedback->v_mps, feedback->a_mps2);
       }
       const std::uint32_t k = vehicle.step();

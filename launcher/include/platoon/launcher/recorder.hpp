@@ -46,6 +46,10 @@ class Recorder {
   // Every acknowledgment of a profile command seen, in arrival order.
   const std::vector<ProfileSwitch>& profile_switches() const { return switches_; }
   std::uint32_t link_batches() const { return link_batches_; }
+  // Batches for a step already recorded: a restarted emulator deciding again
+  // a step the dead one had finished. The first decision is the one the
+  // receivers used, so the repeat is not recorded.
+  std::uint32_t repeated_link_batches() const { return repeated_link_batches_; }
 
  private:
   struct Dds;
@@ -56,6 +60,8 @@ class Recorder {
   std::vector<core::LinkRow> links_;
   std::optional<platoon_wire_RunStatus> status_;
   std::uint32_t link_batches_ = 0;
+  std::uint32_t repeated_link_batches_ = 0;
+  std::optional<std::uint32_t> last_link_step_;
   std::vector<ProfileSwitch> switches_;
 };
 
