@@ -32,6 +32,14 @@ target_link_libraries(platoon_analyzer_scenario
   PRIVATE platoon::core fmt::fmt platoon::warnings)
 add_library(platoon::analyzer_scenario ALIAS platoon_analyzer_scenario)
 
+# What the analyzer does with a run's files (links.csv, states.csv) and with
+# the emulator's core: TPM estimation, metrics, validation of rho(S), figures.
+add_library(platoon_analyzer_runs STATIC src/run_analysis.cpp src/emulator_validation.cpp)
+target_link_libraries(platoon_analyzer_runs
+  PUBLIC platoon::analyzer_scenario platoon::core
+  PRIVATE fmt::fmt platoon::warnings)
+add_library(platoon::analyzer_runs ALIAS platoon_analyzer_runs)
+
 add_executable(analyzer main.cpp)
-target_link_libraries(analyzer PRIVATE platoon::analyzer platoon::analyzer_scenario CLI11::CLI11
-                      fmt::fmt platoon::warnings)
+target_link_libraries(analyzer PRIVATE platoon::analyzer platoon::analyzer_scenario
+                      platoon::analyzer_runs CLI11::CLI11 fmt::fmt platoon::warnings)

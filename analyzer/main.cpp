@@ -1,16 +1,19 @@
 // analyzer: command line front end of platoon::analyzer.
 // Exit codes: 0 success, 2 bad input (file, field and reason on stderr),
 // 1 any other failure.
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <CLI/CLI.hpp>
 #include <fstream>
 #include <iostream>
 
 #include "platoon/analyzer/case_file.hpp"
 #include "platoon/analyzer/commands.hpp"
+#include "platoon/analyzer/emulator_validation.hpp"
 #include "platoon/analyzer/epsilon_sweep.hpp"
+#include "platoon/analyzer/run_analysis.hpp"
 #include "platoon/analyzer/scenario_stability.hpp"
+#include "platoon/core/scenario.hpp"
 
 namespace {
 
@@ -58,17 +61,21 @@ struct SweepArgs {
     command.add_option("--to", to, "last eps")->capture_default_str();
     command.add_option("--steps", steps, "number of eps values")->capture_default_str();
     command.add_option("--out", out, "CSV file (eps,rho_markov,r2); stdout if not given");
-    command.add_option("--link", link, "p_dd p_du p_ud p_uu of every comm link (default 0.1 0.9 0.9 0.1)")
+    command
+        .add_option("--link", link,
+                    "p_dd p_du p_ud p_uu of every comm link (default 0.1 0.9 0.9 0.1)")
         ->expected(4);
     command.add_option("--vehicles", vehicles, "platoon size")->capture_default_str();
-    command.add_option("--topology", topology, "PF, PLF, APLF, TPF, BD or BDL")->capture_default_str();
+    command.add_option("--topology", topology, "PF, PLF, APLF, TPF, BD or BDL")
+        ->capture_default_str();
   }
 
   ConsensusExample example() const {
     ConsensusExample e;
     e.vehicles = vehicles;
     const auto t = topology_from_string(topology);
-    if (!t || *t == Topology::Custom) throw InputError("command line", "--topology", "unknown topology \"" + topology + "\"");
+    if (!t || *t == Topology::Custom)
+      throw InputError("command line", "--topology", "unknown topology \"" + topology + "\"");
     e.topology = *t;
     if (!link.empty()) {
       try {
@@ -110,13 +117,12 @@ int run_epsilon_sweep(const SweepArgs& args) {
   std::ofstream csv(args.out);
   if (!csv) throw InputError(args.out, "", "cannot write file");
   write_sweep_csv(csv, sweep);
-  const nlohmann::ordered_json summary{
-      {"csv", args.out},
-      {"vehicles", example.vehicles},
-      {"topology", to_string(example.topology)},
-      {"link", example.link.as_array()},
-      {"points", sweep.size()},
-      {"crossings", crossings_json(crossings)}};
+  const nlohmann::ordered_json summary{{"csv", args.out},
+                                       {"vehicles", example.vehicles},
+                                       {"topology", to_string(example.topology)},
+                                       {"link", example.link.as_array()},
+                                       {"points", sweep.size()},
+                                       {"crossings", crossings_json(crossings)}};
   std::cout << summary.dump(2) << "\n";
   return 0;
 }
@@ -134,8 +140,10 @@ struct StabilityArgs {
     command.add_flag("--sweep", sweep, "also sweep gap 25..175 m x density x Base/CC");
     command.add_option("--profiles", profiles, "directory of <density>-<base|cc>.textproto")
         ->capture_default_str();
-    command.add_option("--chain", chain,
-                       "IPG links as their Gilbert fit (fast) or the exact lifted chain (slow: ~35 s for N = 5)")
+    command
+        .add_option("--chain", chain,
+                    "IPG links as their Gilbert fit (fast) or the exact lifted chain (slow: ~35 s "
+                    "for N = 5)")
         ->check(CLI::IsMember({"lifted", "gilbert"}))
         ->capture_default_str();
     command.add_option("--sweep-chain", sweep_chain, "same, for the sweep")
@@ -158,6 +166,97 @@ int run_stability(const StabilityArgs& args) {
   return 0;
 }
 
+struct EstimateArgs {
+  std::string links_csv;
+  std::string out;
+  std::string name = "estimated";
+  std::optional<std::uint32_t> profile;
+  double bin_m = 25.0;
+
+  void add_to(CLI::App& command) {
+    command.add_option("LINKS_CSV", links_csv, "links.csv of a run")->required();
+    command.add_option("--out", out, "also write the pooled tables as a loss profile (.textproto)");
+    command.add_option("--name", name, "name of the written profile")->capture_default_str();
+    command.add_option("--profile", profile, "only rows recorded under this profile id");
+    command.add_option("--bin", bin_m, "distance bin of the pooled tables, m")
+        ->capture_default_str();
+  }
+};
+
+int run_estimate(const EstimateArgs& args) {
+  std::vector<platoon::core::LinkRow> rows;
+  try {
+    rows = platoon::core::read_links_csv(args.links_csv);
+  } catch (const platoon::core::ConfigError& e) {
+    throw InputError(e.file(), e.field(), e.reason());
+  }
+  TpmEstimateOptions options;
+  options.profile_id = args.profile;
+  options.bin_m = args.bin_m;
+  const TpmEstimate estimate = estimate_tpm(rows, options);
+  nlohmann::ordered_json report = estimate_report(estimate);
+  if (estimate.profile_ids.size() > 1 && !args.profile)
+    report["warning"] = "rows from several profiles pooled: split them with --profile ID";
+  if (!args.out.empty()) {
+    const auto profile = estimated_profile(estimate, args.name, args.links_csv);
+    std::ofstream file(args.out);
+    if (!file) throw InputError(args.out, "", "cannot write file");
+    file << "# " << profile.provenance << "\n" << platoon::core::loss_profile_text(profile);
+    report["profile_file"] = args.out;
+  }
+  std::cout << report.dump(2) << "\n";
+  return 0;
+}
+
+struct ValidateArgs {
+  std::string scenario;
+  unsigned runs = 2000;
+  unsigned batches = 20;
+  std::vector<std::uint32_t> fit;
+  std::optional<double> kp, kd;
+  std::string chain = "lifted";
+  bool no_progress = false;
+
+  void add_to(CLI::App& command) {
+    command.add_option("SCENARIO", scenario, "scenario with controller.stale_policy: STALE_DROP")
+        ->required();
+    command.add_option("--runs", runs, "Monte Carlo runs (seeds seed .. seed + runs - 1)")
+        ->capture_default_str();
+    command.add_option("--batches", batches, "batches for the Monte Carlo error")
+        ->capture_default_str();
+    command.add_option("--fit", fit, "FROM TO: steps of the log-linear fit (default last 3/4)")
+        ->expected(2);
+    command.add_option("--kp", kp, "override the scenario's Kp");
+    command.add_option("--kd", kd, "override the scenario's Kd");
+    command.add_option("--chain", chain, "IPG links for rho(S): lifted (exact) or gilbert")
+        ->check(CLI::IsMember({"lifted", "gilbert"}))
+        ->capture_default_str();
+    command.add_flag("--no-progress", no_progress, "no progress line on stderr");
+  }
+};
+
+int run_validate(const ValidateArgs& args) {
+  ValidationOptions o;
+  o.runs = args.runs;
+  o.batches = args.batches;
+  if (!args.fit.empty()) {
+    o.fit_from = args.fit[0];
+    o.fit_to = args.fit[1];
+  }
+  o.stability.kp = args.kp;
+  o.stability.kd = args.kd;
+  o.stability.ipg_chain = args.chain == "lifted" ? IpgChainKind::Lifted : IpgChainKind::Gilbert;
+  if (!args.no_progress) {
+    o.progress = [](unsigned done, unsigned total) {
+      if (done % 50 == 0 || done == total)
+        std::cerr << fmt::format("\rrun {}/{}", done, total) << (done == total ? "\n" : "");
+    };
+  }
+  const DecayValidation v = validate_decay_rate(args.scenario, o);
+  std::cout << v.report().dump(2) << "\n";
+  return v.agrees() ? 0 : 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -165,23 +264,47 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   CaseArgs mjls_args;
-  auto* mjls = app.add_subcommand("mjls", "rho(S), R2, stationary law and certificate of a case file");
+  auto* mjls =
+      app.add_subcommand("mjls", "rho(S), R2, stationary law and certificate of a case file");
   mjls_args.add_to(*mjls);
 
   CaseArgs drop_args;
   unsigned max_n0 = 200;
-  auto* drop = app.add_subcommand("drop-variant",
-                                  "Proposition 1: smallest n0 with rho(((P^n0)^T (x) I) D) < 1 and its rate price");
+  auto* drop = app.add_subcommand(
+      "drop-variant",
+      "Proposition 1: smallest n0 with rho(((P^n0)^T (x) I) D) < 1 and its rate price");
   drop_args.add_to(*drop);
-  drop->add_option("--max-n0", max_n0, "search n0 = 1 .. this")->capture_default_str()->check(CLI::PositiveNumber);
+  drop->add_option("--max-n0", max_n0, "search n0 = 1 .. this")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
 
   SweepArgs sweep_args;
-  auto* sweep = app.add_subcommand("epsilon-sweep", "Sec. IV-E counterexample: Markov rho(S) and R2 over eps");
+  auto* sweep = app.add_subcommand("epsilon-sweep",
+                                   "Sec. IV-E counterexample: Markov rho(S) and R2 over eps");
   sweep_args.add_to(*sweep);
 
   StabilityArgs stability_args;
-  auto* stability = app.add_subcommand("stability", "rho(S) and R2 of a scenario's channel (and a sweep)");
+  auto* stability =
+      app.add_subcommand("stability", "rho(S) and R2 of a scenario's channel (and a sweep)");
   stability_args.add_to(*stability);
+
+  EstimateArgs estimate_args;
+  auto* estimate = app.add_subcommand(
+      "estimate-tpm", "IPG TPMs from a run's links.csv, per link and pooled by distance");
+  estimate_args.add_to(*estimate);
+
+  std::string metrics_dir;
+  std::optional<double> metrics_gap;
+  auto* metrics = app.add_subcommand("metrics", "Section V metrics of a run directory");
+  metrics->add_option("DIR", metrics_dir, "a run's output directory (states.csv, summary.json)")
+      ->required();
+  metrics->add_option("--gap", metrics_gap, "desired gap, m (default: from summary.json)");
+
+  ValidateArgs validate_args;
+  auto* validate = app.add_subcommand(
+      "validate",
+      "rho(S) against the decay of E||e_k||^2 over the emulator's runs (exit 1 if not)");
+  validate_args.add_to(*validate);
 
   try {
     app.parse(argc, argv);
@@ -195,6 +318,12 @@ int main(int argc, char** argv) {
     if (drop->parsed()) return run_drop_variant(drop_args, max_n0);
     if (sweep->parsed()) return run_epsilon_sweep(sweep_args);
     if (stability->parsed()) return run_stability(stability_args);
+    if (estimate->parsed()) return run_estimate(estimate_args);
+    if (metrics->parsed()) {
+      std::cout << run_metrics(metrics_dir, MetricsOptions{metrics_gap}).dump(2) << "\n";
+      return 0;
+    }
+    if (validate->parsed()) return run_validate(validate_args);
   } catch (const InputError& error) {
     std::cerr << "analyzer: " << error.what() << "\n";
     return kBadInput;

@@ -13,7 +13,8 @@ add_library(platoon_core STATIC
   src/records.cpp
   src/vehicle_logic.cpp
   src/channel_world.cpp
-  src/congestion_control.cpp)
+  src/congestion_control.cpp
+  src/ipg_estimation.cpp)
 target_include_directories(platoon_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
 target_link_libraries(platoon_core
   PUBLIC Eigen3::Eigen platoon::proto

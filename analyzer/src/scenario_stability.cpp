@@ -126,13 +126,26 @@ json sweep_json(const core::Scenario& s, const StabilityOptions& options) {
 
 }  // namespace
 
-json stability_report(const std::filesystem::path& file, const StabilityOptions& options) {
-  core::Scenario s;
+namespace {
+
+core::Scenario load(const std::filesystem::path& file) {
   try {
-    s = core::load_scenario(file);
+    return core::load_scenario(file);
   } catch (const core::ConfigError& e) {
     throw InputError(e.file(), e.field(), e.reason());
   }
+}
+
+}  // namespace
+
+PlatoonModel scenario_platoon_model(const std::filesystem::path& file,
+                                    const StabilityOptions& options) {
+  const core::Scenario s = load(file);
+  return platoon_of(s, s.channel, s.desired_gap_m, options.ipg_chain, options);
+}
+
+json stability_report(const std::filesystem::path& file, const StabilityOptions& options) {
+  const core::Scenario s = load(file);
   json notes = json::array();
   IpgChainKind kind = options.ipg_chain;
   PlatoonModel model = platoon_of(s, s.channel, s.desired_gap_m, kind, options);

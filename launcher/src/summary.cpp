@@ -41,6 +41,8 @@ nlohmann::ordered_json make_summary(const core::Scenario& scenario,
   j["clock"] = core::to_string(scenario.clock);
   j["seed"] = scenario.seed;
   j["vehicles"] = scenario.vehicles;
+  j["desired_gap_m"] = scenario.desired_gap_m;
+  j["step_s"] = scenario.step_s;
   j["comm_links"] = scenario.links().size();
   j["steps"] = scenario.steps();
   j["sim_seconds"] = sim_seconds;

@@ -11,6 +11,9 @@ platoon_unit_test(analyzer_tests
     test_commands.cpp
   LIBS platoon::analyzer)
 
+# estimate-tpm, metrics and validate: run files and the emulator's core.
+platoon_unit_test(analyzer_run_tests SOURCES test_run_analysis.cpp LIBS platoon::analyzer_runs)
+
 # The literal dense reference for the paper's N = 5 platoon: S is 4096 x 4096
 # and Eigen's dense eigensolver needs minutes, so it is labelled "slow".
 add_executable(analyzer_slow_tests test_slow_dense.cpp)
@@ -60,3 +63,14 @@ analyzer_cli_test(stability_sweep
   0 "\"sweep\"@@\"density\": \"high\"@@\"congestion_control\": true@@\"rho_link_driven\"")
 analyzer_cli_test(stability_bad_scenario "stability ${data}/bad_scenario.textproto" 2
   "bad_scenario.textproto: channel.iid.loss_probability: must be a probability")
+
+# Run files: estimate-tpm, metrics and validate refuse bad input with exit 2.
+analyzer_cli_test(estimate_missing "estimate-tpm ${data}/no_such_links.csv" 2
+  "no_such_links.csv")
+analyzer_cli_test(estimate_bad_bin "estimate-tpm ${data}/links_small.csv --bin -5" 2
+  "--bin: must be a positive number of metres")
+analyzer_cli_test(estimate_small "estimate-tpm ${data}/links_small.csv" 0
+  "\"pairs\": 8,@@\"rows_without_data\"@@\"pooled_by_distance\"")
+analyzer_cli_test(metrics_no_run "metrics ${data}" 2 "states.csv")
+analyzer_cli_test(validate_not_mjls "validate ${PROJECT_SOURCE_DIR}/scenarios/best.textproto" 2
+  "best.textproto: controller.stale_policy: must be STALE_DROP")

@@ -38,6 +38,11 @@ struct StabilityOptions {
   MjlsCommandOptions mjls;
 };
 
+// The platoon MJLS of a scenario's channel at its desired gap, as
+// stability_report analyses it (gain overrides and chain kind from options).
+PlatoonModel scenario_platoon_model(const std::filesystem::path& scenario,
+                                    const StabilityOptions& options = {});
+
 // Throws InputError (file, field, reason) for scenario or profile problems.
 nlohmann::ordered_json stability_report(const std::filesystem::path& scenario,
                                         const StabilityOptions& options = {});

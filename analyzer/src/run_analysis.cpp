@@ -1,0 +1,207 @@
+#include "platoon/analyzer/run_analysis.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <tuple>
+
+#include "platoon/analyzer/case_file.hpp"
+#include "platoon/core/scenario.hpp"
+
+namespace platoon::analyzer {
+
+using json = nlohmann::ordered_json;
+
+namespace {
+
+json matrix_json(const Eigen::MatrixXd& m) {
+  json rows = json::array();
+  for (Eigen::Index i = 0; i < m.rows(); ++i) {
+    json row = json::array();
+    for (Eigen::Index j = 0; j < m.cols(); ++j) row.push_back(m(i, j));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+json counts_json(const core::IpgCounts& c) {
+  json j{{"pairs", c.pairs()},
+         {"omitted_pairs_over_1000ms", c.omitted_pairs()},
+         {"rows_without_data", c.rows_without_data()}};
+  if (c.pairs() > 0) {
+    j["delivery_ratio"] = c.delivery_ratio();
+    j["tpm"] = matrix_json(c.tpm());
+  }
+  return j;
+}
+
+// Rethrows the core readers' errors as the analyzer's (same file/field/reason).
+template <typename F>
+auto reading(F&& read) {
+  try {
+    return read();
+  } catch (const core::ConfigError& e) {
+    throw InputError(e.file(), e.field(), e.reason());
+  }
+}
+
+}  // namespace
+
+TpmEstimate estimate_tpm(const std::vector<core::LinkRow>& all_rows,
+                         const TpmEstimateOptions& options) {
+  if (!(options.bin_m > 0.0) || !std::isfinite(options.bin_m))
+    throw InputError("command line", "--bin", "must be a positive number of metres");
+  TpmEstimate out;
+  std::vector<const core::LinkRow*> rows;
+  for (const core::LinkRow& r : all_rows) {
+    out.profile_ids.insert(r.profile_id);
+    if (!options.profile_id || r.profile_id == *options.profile_id) rows.push_back(&r);
+  }
+  std::sort(rows.begin(), rows.end(), [](const core::LinkRow* a, const core::LinkRow* b) {
+    return std::tie(a->sender, a->receiver, a->step) < std::tie(b->sender, b->receiver, b->step);
+  });
+  out.rows_used = rows.size();
+  for (std::size_t i = 0; i < rows.size();) {
+    LinkGaps link;
+    link.sender = rows[i]->sender;
+    link.receiver = rows[i]->receiver;
+    // The deliveries since the last unmodeled row (0: none yet; a gap is >= 1).
+    std::uint32_t last_delivery = 0, last_gap = 0;
+    bool delivered_before = false;
+    double last_delivery_distance = 0.0, distance_sum = 0.0;
+    for (; i < rows.size() && rows[i]->sender == link.sender && rows[i]->receiver == link.receiver;
+         ++i) {
+      const core::LinkRow& r = *rows[i];
+      ++link.rows;
+      distance_sum += r.distance_m;
+      // Unmodeled (or any outcome that is neither delivered nor erased by
+      // the channel): the gap around it is unknown.
+      if (r.outcome != core::LinkOutcome::Delivered && r.outcome != core::LinkOutcome::Erased) {
+        ++link.unmodeled;
+        delivered_before = false;
+        last_gap = 0;
+        continue;
+      }
+      if (r.outcome != core::LinkOutcome::Delivered) continue;
+      ++link.delivered;
+      if (delivered_before) {
+        const std::uint32_t gap = r.step - last_delivery;
+        if (last_gap > 0) {
+          link.counts.add_pair(last_gap, gap);
+          const double bin =
+              std::max(1.0, std::round(last_delivery_distance / options.bin_m)) * options.bin_m;
+          out.by_bin[bin].add_pair(last_gap, gap);
+        }
+        last_gap = gap;
+      }
+      delivered_before = true;
+      last_delivery = r.step;
+      last_delivery_distance = r.distance_m;
+    }
+    link.mean_distance_m = distance_sum / static_cast<double>(link.rows);
+    out.links.push_back(std::move(link));
+  }
+  return out;
+}
+
+core::IpgProfile estimated_profile(const TpmEstimate& estimate, const std::string& name,
+                                   const std::string& source) {
+  core::IpgProfile profile;
+  profile.name = name;
+  std::uint64_t pairs = 0, omitted = 0;
+  std::string filled;
+  for (const auto& [distance, counts] : estimate.by_bin) {
+    omitted += counts.omitted_pairs();
+    if (counts.pairs() == 0) continue;
+    pairs += counts.pairs();
+    core::IpgTable table;
+    table.distance_m = distance;
+    table.tpm = counts.tpm();
+    profile.tables.push_back(table);
+    if (const auto empty = counts.rows_without_data(); !empty.empty())
+      filled += fmt::format(" {} m: {};", distance, fmt::join(empty, ","));
+  }
+  if (profile.tables.empty())
+    throw InputError(source, "", "no two consecutive inter-packet gaps of 1000 ms or less");
+  profile.provenance = fmt::format(
+      "estimated by `analyzer estimate-tpm` from {}: {} gap pairs, {} omitted (gap > 1000 ms)",
+      source, pairs, omitted);
+  if (!filled.empty())
+    profile.provenance +=
+        "; rows without data, filled with the table's next-gap law (not measured):" + filled;
+  return profile;
+}
+
+json estimate_report(const TpmEstimate& estimate) {
+  json links = json::array();
+  for (const LinkGaps& l : estimate.links) {
+    json j{{"sender", l.sender},       {"receiver", l.receiver},
+           {"rows", l.rows},           {"delivered", l.delivered},
+           {"unmodeled", l.unmodeled}, {"mean_distance_m", l.mean_distance_m}};
+    j.update(counts_json(l.counts));
+    links.push_back(j);
+  }
+  json bins = json::array();
+  for (const auto& [distance, counts] : estimate.by_bin) {
+    json j{{"distance_m", distance}};
+    j.update(counts_json(counts));
+    bins.push_back(j);
+  }
+  return json{{"rows_used", estimate.rows_used},
+              {"profile_ids", estimate.profile_ids},
+              {"links", links},
+              {"pooled_by_distance", bins}};
+}
+
+json run_metrics(const std::filesystem::path& run_dir, const MetricsOptions& options) {
+  const auto summary_file = run_dir / "summary.json";
+  json summary;
+  if (std::ifstream in(summary_file); in) {
+    summary = json::parse(in, nullptr, false);
+    if (summary.is_discarded()) throw InputError(summary_file.string(), "", "invalid JSON");
+  }
+  const std::vector<core::StateRow> states =
+      reading([&] { return core::read_states_csv(run_dir / "states.csv"); });
+  if (states.empty()) throw InputError((run_dir / "states.csv").string(), "", "no rows");
+  unsigned vehicles = 0;
+  for (const core::StateRow& r : states) vehicles = std::max(vehicles, r.vehicle + 1);
+  double gap = 0.0;
+  if (options.desired_gap_m) {
+    gap = *options.desired_gap_m;
+  } else if (summary.contains("desired_gap_m") && summary["desired_gap_m"].is_number()) {
+    gap = summary["desired_gap_m"].get<double>();
+  } else {
+    throw InputError(summary_file.string(), "desired_gap_m",
+                     "missing (an older run, or no summary): give --gap");
+  }
+  if (!(gap > 0.0) || !std::isfinite(gap))
+    throw InputError(summary_file.string(), "desired_gap_m", "must be a positive number");
+  const core::PlatoonMetrics m = core::compute_metrics(states, vehicles, gap);
+  json out{{"run", run_dir.string()},
+           {"vehicles", vehicles},
+           {"desired_gap_m", gap},
+           {"mean_abs_spacing_error_m", m.mean_abs_spacing_error_m},
+           {"max_abs_spacing_error_m", m.max_abs_spacing_error_m},
+           {"mean_speed_diff_mps", m.mean_speed_diff_mps},
+           {"mean_accel_diff_mps2", m.mean_accel_diff_mps2}};
+  if (std::filesystem::exists(run_dir / "links.csv")) {
+    const TpmEstimate e =
+        estimate_tpm(reading([&] { return core::read_links_csv(run_dir / "links.csv"); }), {});
+    json links = json::array();
+    for (const LinkGaps& l : e.links) {
+      links.push_back(
+          {{"sender", l.sender},
+           {"receiver", l.receiver},
+           {"delivery_ratio",
+            l.rows > 0 ? static_cast<double>(l.delivered) / static_cast<double>(l.rows) : 0.0},
+           {"unmodeled", l.unmodeled},
+           {"mean_distance_m", l.mean_distance_m}});
+    }
+    out["links"] = links;
+  }
+  return out;
+}
+
+}  // namespace platoon::analyzer

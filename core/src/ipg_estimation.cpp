@@ -1,0 +1,134 @@
+#include "platoon/core/ipg_estimation.hpp"
+
+#include <fmt/format.h>
+#include <google/protobuf/text_format.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <stdexcept>
+
+#include "platoon/core/markov.hpp"
+#include "platoon_config.pb.h"
+
+namespace platoon::core {
+
+void IpgCounts::add_gaps(const std::vector<std::uint32_t>& gaps) {
+  for (std::size_t m = 1; m < gaps.size(); ++m) add_pair(gaps[m - 1], gaps[m]);
+}
+
+void IpgCounts::add_pair(std::uint32_t from, std::uint32_t to) {
+  if (from == 0 || to == 0) throw std::invalid_argument("an inter-packet gap is at least 1 step");
+  if (from > kIpgStates || to > kIpgStates) {
+    ++omitted_;
+    return;
+  }
+  ++counts_(from - 1, to - 1);
+}
+
+void IpgCounts::merge(const IpgCounts& other) {
+  counts_ += other.counts_;
+  omitted_ += other.omitted_;
+}
+
+std::uint64_t IpgCounts::pairs() const {
+  return counts_.sum();
+}
+
+std::vector<int> IpgCounts::rows_without_data() const {
+  std::vector<int> rows;
+  for (int g = 0; g < kIpgStates; ++g)
+    if (counts_.row(g).sum() == 0) rows.push_back(g + 1);
+  return rows;
+}
+
+Eigen::MatrixXd IpgCounts::tpm() const {
+  const Eigen::MatrixXd counts = counts_.cast<double>();
+  const double total = counts.sum();
+  if (total == 0.0) throw std::logic_error("no pair of consecutive gaps to estimate a TPM from");
+  const Eigen::RowVectorXd next_gap_law = counts.colwise().sum() / total;
+  Eigen::MatrixXd p(kIpgStates, kIpgStates);
+  for (int g = 0; g < kIpgStates; ++g) {
+    const double row = counts.row(g).sum();
+    p.row(g) = row > 0.0 ? Eigen::RowVectorXd(counts.row(g) / row) : next_gap_law;
+  }
+  return p;
+}
+
+double IpgCounts::delivery_ratio() const {
+  const Eigen::MatrixXd counts = counts_.cast<double>();
+  const Eigen::VectorXd per_gap = counts.colwise().sum().transpose();
+  const double n = per_gap.sum();
+  if (n == 0.0) return 0.0;
+  double mean = 0.0;
+  for (int g = 0; g < kIpgStates; ++g) mean += (g + 1) * per_gap(g) / n;
+  return 1.0 / mean;
+}
+
+namespace {
+
+double round_significant(double x) {
+  if (x == 0.0 || !std::isfinite(x)) return x;
+  return std::strtod(fmt::format("{:.12g}", x).c_str(), nullptr);
+}
+
+config::DensityClass to_proto(DensityClass density) {
+  switch (density) {
+    case DensityClass::Low:
+      return config::DENSITY_LOW;
+    case DensityClass::Medium:
+      return config::DENSITY_MEDIUM;
+    case DensityClass::High:
+      return config::DENSITY_HIGH;
+    case DensityClass::Unspecified:
+      break;
+  }
+  return config::DENSITY_UNSPECIFIED;
+}
+
+}  // namespace
+
+std::vector<double> printable_row(const Eigen::VectorXd& row) {
+  std::vector<double> out(static_cast<std::size_t>(row.size()));
+  std::size_t largest = 0;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    out[i] = round_significant(row(static_cast<Eigen::Index>(i)));
+    if (out[i] > out[largest]) largest = i;
+  }
+  double others = 0.0;
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (i != largest) others += out[i];
+  out[largest] = 1.0 - others;
+  return out;
+}
+
+std::string loss_profile_text(const IpgProfile& profile, double density_veh_per_m) {
+  config::LossProfile out;
+  out.set_name(profile.name);
+  out.set_density(to_proto(profile.density));
+  out.set_congestion_control(profile.congestion_control);
+  out.set_provenance(profile.provenance);
+  out.set_density_veh_per_m(density_veh_per_m);
+  for (const IpgTable& table : profile.tables) {
+    config::IpgTable* t = out.add_table();
+    t->set_distance_m(table.distance_m);
+    Eigen::MatrixXd printed(kIpgStates, kIpgStates);
+    for (int g = 0; g < kIpgStates; ++g) {
+      config::TpmRow* row = t->add_row();
+      const std::vector<double> p = printable_row(table.tpm.row(g).transpose());
+      for (std::size_t j = 0; j < p.size(); ++j) {
+        row->add_p(p[j]);
+        printed(g, static_cast<Eigen::Index>(j)) = p[j];
+      }
+    }
+    const Eigen::VectorXd mu = stationary_distribution(printed);
+    double mean_gap = 0.0;
+    for (int g = 0; g < kIpgStates; ++g) mean_gap += (g + 1) * mu(g);
+    t->set_pdr(round_significant(1.0 / mean_gap));
+  }
+  std::string text;
+  google::protobuf::TextFormat::Printer printer;
+  if (!printer.PrintToString(out, &text)) throw std::runtime_error("cannot print a LossProfile");
+  return text;
+}
+
+}  // namespace platoon::core
