@@ -34,7 +34,8 @@ add_library(platoon::analyzer_scenario ALIAS platoon_analyzer_scenario)
 
 # What the analyzer does with a run's files (links.csv, states.csv) and with
 # the emulator's core: TPM estimation, metrics, validation of rho(S), figures.
-add_library(platoon_analyzer_runs STATIC src/run_analysis.cpp src/emulator_validation.cpp)
+add_library(platoon_analyzer_runs STATIC src/run_analysis.cpp src/emulator_validation.cpp
+            src/figures.cpp)
 target_link_libraries(platoon_analyzer_runs
   PUBLIC platoon::analyzer_scenario platoon::core
   PRIVATE fmt::fmt platoon::warnings)

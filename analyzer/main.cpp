@@ -11,6 +11,7 @@
 #include "platoon/analyzer/commands.hpp"
 #include "platoon/analyzer/emulator_validation.hpp"
 #include "platoon/analyzer/epsilon_sweep.hpp"
+#include "platoon/analyzer/figures.hpp"
 #include "platoon/analyzer/run_analysis.hpp"
 #include "platoon/analyzer/scenario_stability.hpp"
 #include "platoon/core/scenario.hpp"
@@ -306,6 +307,25 @@ int main(int argc, char** argv) {
       "rho(S) against the decay of E||e_k||^2 over the emulator's runs (exit 1 if not)");
   validate_args.add_to(*validate);
 
+  FiguresOptions figures_options;
+  std::string figures_out;
+  bool no_plot = false, figures_quiet = false;
+  auto* figures = app.add_subcommand(
+      "figures", "the paper's Fig. 2, 3, 5, 6, 7 as PNG + CSV and an index.html report");
+  figures->add_option("--out", figures_out, "output directory")->required();
+  figures
+      ->add_option("--scenarios", figures_options.scenarios_dir,
+                   "directory of ideal/best/worst.textproto")
+      ->capture_default_str();
+  figures
+      ->add_option("--profiles", figures_options.profiles_dir,
+                   "directory of <density>-<base|cc>.textproto")
+      ->capture_default_str();
+  figures->add_option("--kp", figures_options.kp, "Fig. 5 Kp (default: the worst scenario's)");
+  figures->add_option("--kd", figures_options.kd, "Fig. 5 Kd (default: the worst scenario's)");
+  figures->add_flag("--no-plot", no_plot, "write CSV and gnuplot scripts, do not run gnuplot");
+  figures->add_flag("--no-progress", figures_quiet, "no progress lines on stderr");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -324,6 +344,19 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (validate->parsed()) return run_validate(validate_args);
+    if (figures->parsed()) {
+      figures_options.out = figures_out;
+      figures_options.plot = !no_plot;
+      if (!figures_quiet)
+        figures_options.progress = [](const std::string& what) { std::cerr << what << "\n"; };
+      const auto result = make_figures(figures_options);
+      std::cout << nlohmann::ordered_json{{"out", figures_out},
+                                          {"index", figures_out + "/index.html"},
+                                          {"claims", result["claims"]}}
+                       .dump(2)
+                << "\n";
+      return 0;
+    }
   } catch (const InputError& error) {
     std::cerr << "analyzer: " << error.what() << "\n";
     return kBadInput;

@@ -12,7 +12,8 @@ platoon_unit_test(analyzer_tests
   LIBS platoon::analyzer)
 
 # estimate-tpm, metrics and validate: run files and the emulator's core.
-platoon_unit_test(analyzer_run_tests SOURCES test_run_analysis.cpp LIBS platoon::analyzer_runs)
+platoon_unit_test(analyzer_run_tests SOURCES test_run_analysis.cpp test_figures.cpp
+  LIBS platoon::analyzer_runs)
 
 # The literal dense reference for the paper's N = 5 platoon: S is 4096 x 4096
 # and Eigen's dense eigensolver needs minutes, so it is labelled "slow".
@@ -74,3 +75,5 @@ analyzer_cli_test(estimate_small "estimate-tpm ${data}/links_small.csv" 0
 analyzer_cli_test(metrics_no_run "metrics ${data}" 2 "states.csv")
 analyzer_cli_test(validate_not_mjls "validate ${PROJECT_SOURCE_DIR}/scenarios/best.textproto" 2
   "best.textproto: controller.stale_policy: must be STALE_DROP")
+analyzer_cli_test(figures_bad_profiles "figures --out figs --profiles ${data} --no-plot --no-progress" 2
+  "low-base.textproto: cannot open")
