@@ -41,6 +41,15 @@ target_link_libraries(platoon_analyzer_runs
   PRIVATE fmt::fmt platoon::warnings)
 add_library(platoon::analyzer_runs ALIAS platoon_analyzer_runs)
 
+# `analyzer live`: one more participant of a running platoon, with the
+# launcher's recorder.
+add_library(platoon_analyzer_live STATIC src/live.cpp)
+target_include_directories(platoon_analyzer_live PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
+target_link_libraries(platoon_analyzer_live
+  PUBLIC platoon::core
+  PRIVATE platoon::launcher platoon::analyzer fmt::fmt platoon::warnings)
+add_library(platoon::analyzer_live ALIAS platoon_analyzer_live)
+
 add_executable(analyzer main.cpp)
 target_link_libraries(analyzer PRIVATE platoon::analyzer platoon::analyzer_scenario
-                      platoon::analyzer_runs CLI11::CLI11 fmt::fmt platoon::warnings)
+                      platoon::analyzer_runs platoon::analyzer_live platoon::dds CLI11::CLI11 fmt::fmt platoon::warnings)

@@ -2,6 +2,7 @@
 // Exit codes: 0 success, 2 bad input (file, field and reason on stderr),
 // 1 any other failure.
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <fstream>
@@ -12,9 +13,12 @@
 #include "platoon/analyzer/emulator_validation.hpp"
 #include "platoon/analyzer/epsilon_sweep.hpp"
 #include "platoon/analyzer/figures.hpp"
+#include "platoon/analyzer/live.hpp"
 #include "platoon/analyzer/run_analysis.hpp"
 #include "platoon/analyzer/scenario_stability.hpp"
 #include "platoon/core/scenario.hpp"
+#include "platoon/dds/app_main.hpp"
+#include "platoon/dds/stop_signal.hpp"
 
 namespace {
 
@@ -326,6 +330,20 @@ int main(int argc, char** argv) {
   figures->add_flag("--no-plot", no_plot, "write CSV and gnuplot scripts, do not run gnuplot");
   figures->add_flag("--no-progress", figures_quiet, "no progress lines on stderr");
 
+  LiveOptions live_options;
+  std::string live_dds_file, live_scenario, live_record;
+  unsigned live_interval_ms = 1000, live_timeout_s = 0;
+  bool live_no_clear = false;
+  auto* live = app.add_subcommand(
+      "live", "join a running platoon: spacing, speed, acceleration, per-link PDR and IPGs");
+  platoon::dds::add_dds_options(*live, live_options.domain_id, live_dds_file);
+  live->add_option("--scenario", live_scenario,
+                   "the scenario the platoon runs (spacing errors, and a checked recording)");
+  live->add_option("--record", live_record, "write states.csv, links.csv (and summary.json) here");
+  live->add_option("--interval-ms", live_interval_ms, "screen refresh")->capture_default_str();
+  live->add_option("--timeout", live_timeout_s, "give up after this many seconds (0: never)");
+  live->add_flag("--no-clear", live_no_clear, "print frames one after another (logs, pipes)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {
@@ -344,6 +362,16 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (validate->parsed()) return run_validate(validate_args);
+    if (live->parsed()) {
+      platoon::dds::install_stop_signal_handlers();
+      live_options.dds_config_xml = platoon::dds::dds_config(live_dds_file);
+      if (!live_scenario.empty()) live_options.scenario = live_scenario;
+      if (!live_record.empty()) live_options.record_dir = live_record;
+      live_options.interval = std::chrono::milliseconds(live_interval_ms);
+      if (live_timeout_s > 0) live_options.timeout = std::chrono::seconds(live_timeout_s);
+      live_options.clear_screen = !live_no_clear && isatty(STDOUT_FILENO) != 0;
+      return run_live(live_options);
+    }
     if (figures->parsed()) {
       figures_options.out = figures_out;
       figures_options.plot = !no_plot;

@@ -26,3 +26,14 @@ target_compile_definitions(fault_tests PRIVATE
 add_dependencies(fault_tests platoon channel-emulator vehicle-agent)
 gtest_discover_tests(fault_tests TEST_PREFIX "faults." PROPERTIES LABELS "faults;integration"
                      DISCOVERY_TIMEOUT 60 TIMEOUT 600 RUN_SERIAL TRUE)
+
+# `analyzer live` joining a platoon of real processes (label "integration").
+add_executable(analyzer_live_tests analyzer_live_test.cpp process_support.cpp)
+target_link_libraries(analyzer_live_tests PRIVATE platoon::launcher GTest::gtest_main
+                      platoon::warnings)
+target_compile_definitions(analyzer_live_tests PRIVATE
+  PLATOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  PLATOON_BIN_DIR="$<TARGET_FILE_DIR:platoon>")
+add_dependencies(analyzer_live_tests platoon analyzer channel-emulator vehicle-agent)
+gtest_discover_tests(analyzer_live_tests TEST_PREFIX "integration."
+                     PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60 TIMEOUT 300)

@@ -14,6 +14,7 @@ platoon_unit_test(analyzer_tests
 # estimate-tpm, metrics and validate: run files and the emulator's core.
 platoon_unit_test(analyzer_run_tests SOURCES test_run_analysis.cpp test_figures.cpp
   LIBS platoon::analyzer_runs)
+platoon_unit_test(analyzer_live_view_tests SOURCES test_live_view.cpp LIBS platoon::analyzer_live)
 
 # The literal dense reference for the paper's N = 5 platoon: S is 4096 x 4096
 # and Eigen's dense eigensolver needs minutes, so it is labelled "slow".
