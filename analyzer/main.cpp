@@ -18,6 +18,7 @@
 #include "platoon/analyzer/scenario_stability.hpp"
 #include "platoon/core/scenario.hpp"
 #include "platoon/dds/app_main.hpp"
+#include "platoon/dds/cli_checks.hpp"
 #include "platoon/dds/stop_signal.hpp"
 
 namespace {
@@ -25,6 +26,11 @@ namespace {
 using namespace platoon::analyzer;
 
 constexpr int kBadInput = 2;
+
+// Every numeric flag: a finite number (CLI11's own checks let NaN through).
+CLI::Validator fin() {
+  return platoon::dds::finite_number();
+}
 
 struct CaseArgs {
   std::string file;
@@ -62,13 +68,14 @@ struct SweepArgs {
   std::string topology = "APLF";
 
   void add_to(CLI::App& command) {
-    command.add_option("--from", from, "first eps")->capture_default_str();
-    command.add_option("--to", to, "last eps")->capture_default_str();
+    command.add_option("--from", from, "first eps")->check(fin())->capture_default_str();
+    command.add_option("--to", to, "last eps")->check(fin())->capture_default_str();
     command.add_option("--steps", steps, "number of eps values")->capture_default_str();
     command.add_option("--out", out, "CSV file (eps,rho_markov,r2); stdout if not given");
     command
         .add_option("--link", link,
                     "p_dd p_du p_ud p_uu of every comm link (default 0.1 0.9 0.9 0.1)")
+        ->check(fin())
         ->expected(4);
     command.add_option("--vehicles", vehicles, "platoon size")->capture_default_str();
     command.add_option("--topology", topology, "PF, PLF, APLF, TPF, BD or BDL")
@@ -154,8 +161,8 @@ struct StabilityArgs {
     command.add_option("--sweep-chain", sweep_chain, "same, for the sweep")
         ->check(CLI::IsMember({"lifted", "gilbert"}))
         ->capture_default_str();
-    command.add_option("--kp", kp, "override the scenario's Kp");
-    command.add_option("--kd", kd, "override the scenario's Kd");
+    command.add_option("--kp", kp, "override the scenario's Kp")->check(fin());
+    command.add_option("--kd", kd, "override the scenario's Kd")->check(fin());
   }
 };
 
@@ -184,6 +191,7 @@ struct EstimateArgs {
     command.add_option("--name", name, "name of the written profile")->capture_default_str();
     command.add_option("--profile", profile, "only rows recorded under this profile id");
     command.add_option("--bin", bin_m, "distance bin of the pooled tables, m")
+        ->check(platoon::dds::finite_positive())
         ->capture_default_str();
   }
 };
@@ -231,8 +239,8 @@ struct ValidateArgs {
         ->capture_default_str();
     command.add_option("--fit", fit, "FROM TO: steps of the log-linear fit (default last 3/4)")
         ->expected(2);
-    command.add_option("--kp", kp, "override the scenario's Kp");
-    command.add_option("--kd", kd, "override the scenario's Kd");
+    command.add_option("--kp", kp, "override the scenario's Kp")->check(fin());
+    command.add_option("--kd", kd, "override the scenario's Kd")->check(fin());
     command.add_option("--chain", chain, "IPG links for rho(S): lifted (exact) or gilbert")
         ->check(CLI::IsMember({"lifted", "gilbert"}))
         ->capture_default_str();
@@ -303,7 +311,8 @@ int main(int argc, char** argv) {
   auto* metrics = app.add_subcommand("metrics", "Section V metrics of a run directory");
   metrics->add_option("DIR", metrics_dir, "a run's output directory (states.csv, summary.json)")
       ->required();
-  metrics->add_option("--gap", metrics_gap, "desired gap, m (default: from summary.json)");
+  metrics->add_option("--gap", metrics_gap, "desired gap, m (default: from summary.json)")
+      ->check(platoon::dds::finite_positive());
 
   ValidateArgs validate_args;
   auto* validate = app.add_subcommand(
@@ -325,8 +334,10 @@ int main(int argc, char** argv) {
       ->add_option("--profiles", figures_options.profiles_dir,
                    "directory of <density>-<base|cc>.textproto")
       ->capture_default_str();
-  figures->add_option("--kp", figures_options.kp, "Fig. 5 Kp (default: the worst scenario's)");
-  figures->add_option("--kd", figures_options.kd, "Fig. 5 Kd (default: the worst scenario's)");
+  figures->add_option("--kp", figures_options.kp, "Fig. 5 Kp (default: the worst scenario's)")
+      ->check(fin());
+  figures->add_option("--kd", figures_options.kd, "Fig. 5 Kd (default: the worst scenario's)")
+      ->check(fin());
   figures->add_flag("--no-plot", no_plot, "write CSV and gnuplot scripts, do not run gnuplot");
   figures->add_flag("--no-progress", figures_quiet, "no progress lines on stderr");
 
@@ -337,6 +348,10 @@ int main(int argc, char** argv) {
   auto* live = app.add_subcommand(
       "live", "join a running platoon: spacing, speed, acceleration, per-link PDR and IPGs");
   platoon::dds::add_dds_options(*live, live_options.domain_id, live_dds_file);
+  // DDS Security: live runs the recorder (launcher::Recorder), so it joins as
+  // the "recorder" identity, whose permissions are exactly the recorder's.
+  platoon::dds::SecurityOptions live_security;
+  platoon::dds::add_security_options(*live, live_security);
   live->add_option("--scenario", live_scenario,
                    "the scenario the platoon runs (spacing errors, and a checked recording)");
   live->add_option("--record", live_record, "write states.csv, links.csv (and summary.json) here");
@@ -364,7 +379,8 @@ int main(int argc, char** argv) {
     if (validate->parsed()) return run_validate(validate_args);
     if (live->parsed()) {
       platoon::dds::install_stop_signal_handlers();
-      live_options.dds_config_xml = platoon::dds::dds_config(live_dds_file);
+      live_options.dds_config_xml =
+          platoon::dds::dds_config(live_dds_file, live_security, "recorder");
       if (!live_scenario.empty()) live_options.scenario = live_scenario;
       if (!live_record.empty()) live_options.record_dir = live_record;
       live_options.interval = std::chrono::milliseconds(live_interval_ms);
@@ -386,6 +402,9 @@ int main(int argc, char** argv) {
       return 0;
     }
   } catch (const InputError& error) {
+    std::cerr << "analyzer: " << error.what() << "\n";
+    return kBadInput;
+  } catch (const platoon::core::ConfigError& error) {  // e.g. a broken --secure PKI
     std::cerr << "analyzer: " << error.what() << "\n";
     return kBadInput;
   } catch (const std::exception& error) {

@@ -78,3 +78,5 @@ analyzer_cli_test(validate_not_mjls "validate ${PROJECT_SOURCE_DIR}/scenarios/be
   "best.textproto: controller.stale_policy: must be STALE_DROP")
 analyzer_cli_test(figures_bad_profiles "figures --out figs --profiles ${data} --no-plot --no-progress" 2
   "low-base.textproto: cannot open")
+analyzer_cli_test(nan_gain "stability ${PROJECT_SOURCE_DIR}/scenarios/best.textproto --kp nan" 2
+  "--kp: nan is not a finite number")
