@@ -20,6 +20,7 @@
 #include "platoon/dds/app_main.hpp"
 #include "platoon/dds/cli_checks.hpp"
 #include "platoon/dds/stop_signal.hpp"
+#include "src/core_input.hpp"
 
 namespace {
 
@@ -197,12 +198,8 @@ struct EstimateArgs {
 };
 
 int run_estimate(const EstimateArgs& args) {
-  std::vector<platoon::core::LinkRow> rows;
-  try {
-    rows = platoon::core::read_links_csv(args.links_csv);
-  } catch (const platoon::core::ConfigError& e) {
-    throw InputError(e.file(), e.field(), e.reason());
-  }
+  const std::vector<platoon::core::LinkRow> rows =
+      core_input([&] { return platoon::core::read_links_csv(args.links_csv); });
   TpmEstimateOptions options;
   options.profile_id = args.profile;
   options.bin_m = args.bin_m;

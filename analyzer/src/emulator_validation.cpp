@@ -6,6 +6,7 @@
 #include <numeric>
 #include <tuple>
 
+#include "core_input.hpp"
 #include "platoon/analyzer/case_file.hpp"
 #include "platoon/analyzer/second_moment.hpp"
 #include "platoon/core/channel_world.hpp"
@@ -16,12 +17,7 @@ namespace platoon::analyzer {
 namespace {
 
 core::Scenario mjls_scenario(const std::filesystem::path& file, const ValidationOptions& o) {
-  core::Scenario s;
-  try {
-    s = core::load_scenario(file);
-  } catch (const core::ConfigError& e) {
-    throw InputError(e.file(), e.field(), e.reason());
-  }
+  core::Scenario s = core_input([&] { return core::load_scenario(file); });
   const std::string f = file.string();
   if (s.controller.stale_policy != core::StalePolicy::Drop)
     throw InputError(f, "controller.stale_policy",

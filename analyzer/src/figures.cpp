@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 
+#include "core_input.hpp"
 #include "platoon/analyzer/case_file.hpp"
 #include "platoon/analyzer/epsilon_sweep.hpp"
 #include "platoon/analyzer/scenario_stability.hpp"
@@ -25,15 +26,6 @@ using json = nlohmann::ordered_json;
 namespace {
 
 constexpr std::array<const char*, 3> kDensities = {"low", "medium", "high"};
-
-template <typename F>
-auto reading(F&& read) {
-  try {
-    return read();
-  } catch (const core::ConfigError& e) {
-    throw InputError(e.file(), e.field(), e.reason());
-  }
-}
 
 std::ofstream open_out(const fs::path& file) {
   std::ofstream out(file);
@@ -71,7 +63,7 @@ json fig2(const FiguresOptions& o) {
   json out = json::array();
   for (const Panel& p : panels) {
     const std::string file = profile_file(o.profiles_dir, p.density, p.cc);
-    const core::IpgProfile profile = reading([&] { return core::load_profile(file); });
+    const core::IpgProfile profile = core_input([&] { return core::load_profile(file); });
     const core::IpgTable& t = profile.nearest(p.distance);
     const std::string csv = fmt::format("fig2-{}-{}-{}m.csv", p.density, p.cc ? "cc" : "base",
                                         static_cast<int>(t.distance_m));
@@ -106,7 +98,7 @@ json fig3(const FiguresOptions& o) {
   std::string speed_plots, accel_plots;
   for (const char* name : {"ideal", "best", "worst"}) {
     const auto file = o.scenarios_dir / fmt::format("{}.textproto", name);
-    const core::Scenario s = reading([&] { return core::load_scenario(file); });
+    const core::Scenario s = core_input([&] { return core::load_scenario(file); });
     const core::RunRecord run = core::simulate_in_process(s);
     const std::string csv = fmt::format("fig3-{}.csv", name);
     auto f = open_out(o.out / csv);
@@ -183,7 +175,7 @@ json fig5(const FiguresOptions& o) {
 // ---- Fig. 6 ----
 json fig6(const FiguresOptions& o) {
   const core::Scenario base =
-      reading([&] { return core::load_scenario(o.scenarios_dir / "worst.textproto"); });
+      core_input([&] { return core::load_scenario(o.scenarios_dir / "worst.textproto"); });
   auto f = open_out(o.out / "fig6.csv");
   f << "density,cc,gap_m,mean_abs_spacing_error_m,mean_speed_diff_mps,mean_accel_diff_mps2,"
        "delivery_ratio\n";
@@ -191,7 +183,7 @@ json fig6(const FiguresOptions& o) {
   for (const char* d : kDensities)
     for (const bool cc : {false, true}) {
       const std::string file = profile_file(o.profiles_dir, d, cc);
-      const core::IpgProfile profile = reading([&] { return core::load_profile(file); });
+      const core::IpgProfile profile = core_input([&] { return core::load_profile(file); });
       for (double gap = 25.0; gap <= 175.0; gap += 25.0) {
         if (o.progress) o.progress(fmt::format("fig. 6: {} {} {} m", d, cc ? "CC" : "Base", gap));
         core::Scenario s = base;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <iostream>
 
+#include "core_input.hpp"
 #include "platoon/analyzer/case_file.hpp"
 #include "platoon/core/scenario.hpp"
 #include "platoon/dds/stop_signal.hpp"
@@ -103,11 +104,7 @@ std::string phase_name(const std::optional<platoon_wire_RunStatus>& status) {
 int run_live(const LiveOptions& o) {
   std::optional<core::Scenario> scenario;
   if (o.scenario) {
-    try {
-      scenario = core::load_scenario(*o.scenario);
-    } catch (const core::ConfigError& e) {
-      throw InputError(e.file(), e.field(), e.reason());
-    }
+    scenario = core_input([&] { return core::load_scenario(*o.scenario); });
   }
   launcher::Recorder recorder(o.domain_id, o.dds_config_xml);
   LiveView view(scenario ? std::optional<double>(scenario->desired_gap_m) : std::nullopt);

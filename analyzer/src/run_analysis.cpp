@@ -7,6 +7,7 @@
 #include <fstream>
 #include <tuple>
 
+#include "core_input.hpp"
 #include "platoon/analyzer/case_file.hpp"
 #include "platoon/core/scenario.hpp"
 
@@ -35,16 +36,6 @@ json counts_json(const core::IpgCounts& c) {
     j["tpm"] = matrix_json(c.tpm());
   }
   return j;
-}
-
-// Rethrows the core readers' errors as the analyzer's (same file/field/reason).
-template <typename F>
-auto reading(F&& read) {
-  try {
-    return read();
-  } catch (const core::ConfigError& e) {
-    throw InputError(e.file(), e.field(), e.reason());
-  }
 }
 
 }  // namespace
@@ -163,7 +154,7 @@ json run_metrics(const std::filesystem::path& run_dir, const MetricsOptions& opt
     if (summary.is_discarded()) throw InputError(summary_file.string(), "", "invalid JSON");
   }
   const std::vector<core::StateRow> states =
-      reading([&] { return core::read_states_csv(run_dir / "states.csv"); });
+      core_input([&] { return core::read_states_csv(run_dir / "states.csv"); });
   if (states.empty()) throw InputError((run_dir / "states.csv").string(), "", "no rows");
   unsigned vehicles = 0;
   for (const core::StateRow& r : states) vehicles = std::max(vehicles, r.vehicle + 1);
@@ -188,7 +179,7 @@ json run_metrics(const std::filesystem::path& run_dir, const MetricsOptions& opt
            {"mean_accel_diff_mps2", m.mean_accel_diff_mps2}};
   if (std::filesystem::exists(run_dir / "links.csv")) {
     const TpmEstimate e =
-        estimate_tpm(reading([&] { return core::read_links_csv(run_dir / "links.csv"); }), {});
+        estimate_tpm(core_input([&] { return core::read_links_csv(run_dir / "links.csv"); }), {});
     json links = json::array();
     for (const LinkGaps& l : e.links) {
       links.push_back(

@@ -4,6 +4,7 @@
 
 #include <type_traits>
 
+#include "core_input.hpp"
 #include "platoon/analyzer/case_file.hpp"
 #include "platoon/core/scenario.hpp"
 
@@ -15,10 +16,14 @@ using json = nlohmann::ordered_json;
 
 Topology topology_of(core::Topology t) {
   switch (t) {
-    case core::Topology::APLF: return Topology::APLF;
-    case core::Topology::PF: return Topology::PF;
-    case core::Topology::PLF: return Topology::PLF;
-    case core::Topology::TPF: return Topology::TPF;
+    case core::Topology::APLF:
+      return Topology::APLF;
+    case core::Topology::PF:
+      return Topology::PF;
+    case core::Topology::PLF:
+      return Topology::PLF;
+    case core::Topology::TPF:
+      return Topology::TPF;
   }
   throw std::logic_error("unknown core topology");
 }
@@ -51,10 +56,12 @@ LinkChain link_chain(const core::ChannelModel& channel, double distance_m, IpgCh
           return gilbert_elliott_chain(m);
         } else if constexpr (std::is_same_v<M, core::IpgMarkovModel>) {
           const Eigen::MatrixXd& tpm = m.profile.nearest(distance_m).tpm;
-          return kind == IpgChainKind::Lifted ? lifted_ipg_chain(tpm) : gilbert_chain(gilbert_fit(tpm));
+          return kind == IpgChainKind::Lifted ? lifted_ipg_chain(tpm)
+                                              : gilbert_chain(gilbert_fit(tpm));
         } else {
-          throw InputError(file, "channel.trace_replay",
-                           "a replayed trace has no Markov model to analyse; estimate a TPM from it first");
+          throw InputError(
+              file, "channel.trace_replay",
+              "a replayed trace has no Markov model to analyse; estimate a TPM from it first");
         }
       },
       channel);
@@ -71,11 +78,14 @@ PlatoonModel platoon_of(const core::Scenario& s, const core::ChannelModel& chann
     const CommLink& link = graph.comm_links()[l];
     if (link.sender != core_links[l].sender || link.receiver != core_links[l].receiver)
       throw std::logic_error("core and analyzer number the comm links differently");
-    links.push_back(link_chain(channel, gap_m * (link.receiver - link.sender), kind, s.source_file));
+    links.push_back(
+        link_chain(channel, gap_m * (link.receiver - link.sender), kind, s.source_file));
   }
-  return PlatoonModel{std::move(graph),
-                      {options.kp.value_or(s.controller.kp), options.kd.value_or(s.controller.kd), s.step_s},
-                      std::move(links), Dynamics::Error};
+  return PlatoonModel{
+      std::move(graph),
+      {options.kp.value_or(s.controller.kp), options.kd.value_or(s.controller.kd), s.step_s},
+      std::move(links),
+      Dynamics::Error};
 }
 
 double largest_block_modes(const PlatoonModel& m) {
@@ -83,25 +93,24 @@ double largest_block_modes(const PlatoonModel& m) {
   for (unsigned receiver = 1; receiver < m.graph.vehicles(); ++receiver) {
     double modes = 1.0;
     for (std::size_t l = 0; l < m.links.size(); ++l)
-      if (m.graph.comm_links()[l].receiver == receiver) modes *= static_cast<double>(m.links[l].states());
+      if (m.graph.comm_links()[l].receiver == receiver)
+        modes *= static_cast<double>(m.links[l].states());
     largest = std::max(largest, modes);
   }
   return largest;
 }
 
-const char* chain_name(IpgChainKind kind) { return kind == IpgChainKind::Lifted ? "lifted" : "gilbert"; }
+const char* chain_name(IpgChainKind kind) {
+  return kind == IpgChainKind::Lifted ? "lifted" : "gilbert";
+}
 
 json sweep_json(const core::Scenario& s, const StabilityOptions& options) {
   json rows = json::array();
   for (const char* density : {"low", "medium", "high"})
     for (const bool cc : {false, true}) {
-      const auto file = options.profiles_dir / fmt::format("{}-{}.textproto", density, cc ? "cc" : "base");
-      core::IpgProfile profile;
-      try {
-        profile = core::load_profile(file);
-      } catch (const core::ConfigError& e) {
-        throw InputError(e.file(), e.field(), e.reason());
-      }
+      const auto file =
+          options.profiles_dir / fmt::format("{}-{}.textproto", density, cc ? "cc" : "base");
+      const core::IpgProfile profile = core_input([&] { return core::load_profile(file); });
       const core::ChannelModel channel = core::IpgMarkovModel{profile};
       for (double gap = 25.0; gap <= 175.0; gap += 25.0) {
         const PlatoonModel m = platoon_of(s, channel, gap, options.sweep_chain, options);
@@ -129,11 +138,7 @@ json sweep_json(const core::Scenario& s, const StabilityOptions& options) {
 namespace {
 
 core::Scenario load(const std::filesystem::path& file) {
-  try {
-    return core::load_scenario(file);
-  } catch (const core::ConfigError& e) {
-    throw InputError(e.file(), e.field(), e.reason());
-  }
+  return core_input([&] { return core::load_scenario(file); });
 }
 
 }  // namespace
@@ -153,18 +158,22 @@ json stability_report(const std::filesystem::path& file, const StabilityOptions&
   if (kind == IpgChainKind::Lifted && largest_block_modes(model) > kLiftedLimit) {
     kind = IpgChainKind::Gilbert;
     model = platoon_of(s, s.channel, s.desired_gap_m, kind, options);
-    notes.push_back("the lifted 55-state chains give a follower more than 2^20 modes; used the Gilbert fit");
+    notes.push_back(
+        "the lifted 55-state chains give a follower more than 2^20 modes; used the Gilbert fit");
   }
-  if (!s.schedule.empty()) notes.push_back("scheduled profile switches are ignored: the base channel is analysed");
+  if (!s.schedule.empty())
+    notes.push_back("scheduled profile switches are ignored: the base channel is analysed");
   if (s.congestion_control.enabled && !std::holds_alternative<core::IpgMarkovModel>(s.channel))
     notes.push_back("congestion control of the packet-level model is not modelled");
 
   json report = mjls_report(PlatoonCase{model}, options.mjls);
-  json out{{"scenario", s.source_file},
-           {"name", s.name},
-           {"channel", core::model_name(s.channel)},
-           {"ipg_chain", std::holds_alternative<core::IpgMarkovModel>(s.channel) ? json(chain_name(kind)) : json(nullptr)},
-           {"gap_m", s.desired_gap_m}};
+  json out{
+      {"scenario", s.source_file},
+      {"name", s.name},
+      {"channel", core::model_name(s.channel)},
+      {"ipg_chain", std::holds_alternative<core::IpgMarkovModel>(s.channel) ? json(chain_name(kind))
+                                                                            : json(nullptr)},
+      {"gap_m", s.desired_gap_m}};
   for (auto& [key, value] : report.items()) out[key] = value;
   out["notes"] = notes;
   if (options.sweep) {

@@ -70,7 +70,7 @@ analyzer_cli_test(stability_bad_scenario "stability ${data}/bad_scenario.textpro
 analyzer_cli_test(estimate_missing "estimate-tpm ${data}/no_such_links.csv" 2
   "no_such_links.csv")
 analyzer_cli_test(estimate_bad_bin "estimate-tpm ${data}/links_small.csv --bin -5" 2
-  "--bin: must be a positive number of metres")
+  "--bin: -5 is not a finite number > 0")
 analyzer_cli_test(estimate_small "estimate-tpm ${data}/links_small.csv" 0
   "\"pairs\": 8,@@\"rows_without_data\"@@\"pooled_by_distance\"")
 analyzer_cli_test(metrics_no_run "metrics ${data}" 2 "states.csv")
