@@ -1,3 +1,4 @@
 add_subdirectory(mjls)
 add_subdirectory(platoon)
 add_subdirectory(can)
+add_subdirectory(profile_gen)

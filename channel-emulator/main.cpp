@@ -19,6 +19,8 @@ int main(int argc, char** argv) {
   unsigned discovery_ms = 30000, stall_ms = 30000;
   cli.add_option("--scenario", scenario, "scenario file (.textproto)")->required();
   dds::add_dds_options(cli, config.domain_id, dds_config_file);
+  dds::SecurityOptions security;
+  dds::add_security_options(cli, security);
   auto* seed_opt = cli.add_option("--seed", seed, "override the scenario's seed");
   cli.add_option("--clock", clock, "override the scenario's clock")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
@@ -31,16 +33,21 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   cli.add_option("--stall-timeout-ms", stall_ms, "lockstep: abort when no Bsm arrives this long")
       ->capture_default_str();
+  unsigned absent_ms = 1000;
+  cli.add_option("--absent-timeout-ms", absent_ms,
+                 "an agent silent this long is absent: the run continues without it")
+      ->capture_default_str();
   if (auto rc = dds::parse_cli(cli, argc, argv)) return *rc;
 
   return dds::run_guarded([&] {
     config.scenario_file = scenario;
-    config.dds_config_xml = dds::dds_config(dds_config_file);
+    config.dds_config_xml = dds::dds_config(dds_config_file, security, "emulator");
     if (*seed_opt) config.seed = seed;
     if (!clock.empty())
       config.clock = clock == "realtime" ? core::Clock::Realtime : core::Clock::Lockstep;
     config.discovery_timeout = std::chrono::milliseconds(discovery_ms);
     config.stall_timeout = std::chrono::milliseconds(stall_ms);
+    config.absent_timeout = std::chrono::milliseconds(absent_ms);
     return emulator::EmulatorApp(config).run();
   });
 }

@@ -14,6 +14,7 @@ add_library(platoon_core STATIC
   src/vehicle_logic.cpp
   src/channel_world.cpp
   src/congestion_control.cpp
+  src/sample_checks.cpp
   src/ipg_estimation.cpp)
 target_include_directories(platoon_core PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/include")
 target_link_libraries(platoon_core

@@ -32,7 +32,7 @@ RUN cmake --preset release -DPLATOON_BUILD_TESTS=OFF -DPLATOON_BUILD_BENCH=OFF \
 FROM debian:bookworm-slim AS runtime
 # Exactly the packages holding the libraries the binaries link (DT_NEEDED,
 # resolved by ldd, owner from dpkg -S: docker/runtime-packages.sh), today
-# libc6 libddsc0debian libfmt9 libgcc-s1 libprotobuf32 libspdlog1.10 libstdc++6.
+# libc6 libddsc0debian libfmt9 libgcc-s1 libprotobuf32 libspdlog1.10 libssl3 libstdc++6.
 COPY --from=build /out/runtime-packages.txt /tmp/runtime-packages.txt
 RUN apt-get update \
  && xargs apt-get install -y --no-install-recommends < /tmp/runtime-packages.txt \

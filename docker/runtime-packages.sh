@@ -9,7 +9,7 @@
 #   docker/runtime-packages.sh build/release/bin/*
 #
 # On bookworm today: libc6 libddsc0debian libfmt9 libgcc-s1 libprotobuf32
-# libspdlog1.10 libstdc++6.
+# libspdlog1.10 libssl3 libstdc++6.
 set -eu
 [ $# -gt 0 ] || { echo "usage: $0 BINARY..." >&2; exit 2; }
 tmp=$(mktemp -d)

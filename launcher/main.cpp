@@ -7,6 +7,7 @@
 
 #include "platoon/core/channel_world.hpp"
 #include "platoon/dds/app_main.hpp"
+#include "platoon/dds/cli_checks.hpp"
 #include "platoon/launcher/inject.hpp"
 #include "platoon/launcher/profiles_browser.hpp"
 #include "platoon/launcher/recording.hpp"
@@ -33,6 +34,8 @@ int main(int argc, char** argv) {
       "  platoon inject profiles/high-cc.textproto --link 0:4 --domain 42 --dds-config "
       "out/worst/cyclonedds.xml\n"
       "  platoon profiles show profiles/high-cc.textproto --distance 175\n"
+      "  scripts/make-pki.sh pki && platoon run scenarios/best.textproto --out out/best "
+      "--secure pki\n"
       "  platoon simulate scenarios/worst.textproto --out out/ref   # in-process reference\n",
       "platoon"};
   cli.set_version_flag("--version", PLATOON_VERSION);
@@ -59,6 +62,12 @@ int main(int argc, char** argv) {
       ->add_option("--dds-config", run.dds_config_file,
                    "Cyclone XML for every process (default: loopback only)")
       ->check(CLI::ExistingFile);
+  run_cmd
+      ->add_option("--secure", run.secure_dir,
+                   "DDS Security with the PKI in this directory (scripts/make-pki.sh DIR "
+                   "--vehicles N): every process authenticated as its own identity, every "
+                   "topic access-controlled and encrypted")
+      ->check(CLI::ExistingDirectory);
   run_cmd->add_option("--wrap", run.wrap,
                       "command prefix for each child; {child} is emulator or agent-<i>, e.g. "
                       "'ip netns exec ns-{child}'");
@@ -82,6 +91,8 @@ int main(int argc, char** argv) {
       ->required();
   record_cmd->add_option("--out", record.out_dir, "output directory")->required();
   dds::add_dds_options(*record_cmd, record.domain_id, record_dds_config);
+  dds::SecurityOptions record_security;
+  dds::add_security_options(*record_cmd, record_security);
   record_cmd->add_option("--timeout", record.timeout_s, "seconds to wait for the run to finish")
       ->capture_default_str();
 
@@ -115,8 +126,11 @@ int main(int argc, char** argv) {
   sender_opt->excludes(receiver_opt, distance_opt);
   receiver_opt->excludes(distance_opt);
   dds::add_dds_options(*inject_cmd, inject.domain_id, inject_dds_config);
+  dds::SecurityOptions inject_security;
+  dds::add_security_options(*inject_cmd, inject_security);
   inject_cmd->add_option("--id", inject.command_id, "command id (default: made up)");
   inject_cmd->add_option("--timeout", inject_timeout_s, "seconds to wait for the answer")
+      ->check(dds::finite_positive())
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
 
@@ -130,7 +144,8 @@ int main(int argc, char** argv) {
   CLI::App* show_cmd = profiles_cmd->add_subcommand("show", "a profile's tables");
   show_cmd->add_option("file", profile_to_show, "profile file")->required();
   auto* show_distance_opt =
-      show_cmd->add_option("--distance", show_distance, "only the table nearest this distance (m)");
+      show_cmd->add_option("--distance", show_distance, "only the table nearest this distance (m)")
+          ->check(dds::finite_non_negative());
 
   if (auto rc = dds::parse_cli(cli, argc, argv)) return *rc;
 
@@ -145,7 +160,7 @@ int main(int argc, char** argv) {
       return launcher::run_platoon(run);
     }
     if (*record_cmd) {
-      record.dds_config_xml = dds::dds_config(record_dds_config);
+      record.dds_config_xml = dds::dds_config(record_dds_config, record_security, "recorder");
       return launcher::record_platoon(record);
     }
     if (*inject_cmd) {
@@ -156,7 +171,7 @@ int main(int argc, char** argv) {
         inject.target = {core::ProfileTarget::Scope::Receiver, 0, inject_receiver, 0, 0};
       }
       if (*distance_opt) inject.target = launcher::parse_distance_target(inject_distance);
-      inject.dds_config_xml = dds::dds_config(inject_dds_config);
+      inject.dds_config_xml = dds::dds_config(inject_dds_config, inject_security, "operator");
       inject.timeout = std::chrono::milliseconds(static_cast<long>(inject_timeout_s * 1e3));
       return launcher::inject_profile(inject);
     }

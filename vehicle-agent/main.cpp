@@ -22,6 +22,8 @@ int main(int argc, char** argv) {
   cli.add_option("--scenario", scenario, "scenario file (.textproto)")->required();
   cli.add_option("--id", config.vehicle_id, "vehicle id (0 = leader)")->required();
   dds::add_dds_options(cli, config.domain_id, dds_config_file);
+  dds::SecurityOptions security;
+  dds::add_security_options(cli, security);
   cli.add_option("--expect-recorders", config.expect_recorders,
                  "wait until this many recorders have joined before step 0");
   cli.add_option("--discovery-timeout-ms", discovery_ms, "give up discovery after this long")
@@ -38,11 +40,15 @@ int main(int argc, char** argv) {
   cli.add_option("--feedback-timeout-ms", feedback_ms,
                  "--plant can: give up (exit 5) when no VehicleFeedback arrives this long")
       ->capture_default_str();
+  cli.add_flag("--rejoin", config.rejoin,
+               "restarted mid-run: rejoin at the emulator's current step from the world's state "
+               "of this vehicle (the emulator must have declared it absent)");
   if (auto rc = dds::parse_cli(cli, argc, argv)) return *rc;
 
   return dds::run_guarded([&] {
     config.scenario_file = scenario;
-    config.dds_config_xml = dds::dds_config(dds_config_file);
+    config.dds_config_xml =
+        dds::dds_config(dds_config_file, security, "agent-" + std::to_string(config.vehicle_id));
     config.discovery_timeout = std::chrono::milliseconds(discovery_ms);
     config.frame_timeout = std::chrono::milliseconds(frame_ms);
     config.extra_delay = std::chrono::milliseconds(delay_ms);

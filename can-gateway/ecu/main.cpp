@@ -3,6 +3,7 @@
 
 #include "platoon/core/scenario.hpp"
 #include "platoon/dds/app_main.hpp"
+#include "platoon/dds/cli_checks.hpp"
 #include "platoon/ecu/ecu_app.hpp"
 
 int main(int argc, char** argv) {
@@ -26,12 +27,14 @@ int main(int argc, char** argv) {
   cli.add_option("--vehicle", config.model.vehicle, "vehicle id (0..15)")
       ->required()
       ->check(CLI::Range(0u, 15u));
-  auto* v0 = cli.add_option("--initial-speed", config.model.initial_speed_mps,
-                            "initial speed, m/s");
+  auto* v0 = cli.add_option("--initial-speed", config.model.initial_speed_mps, "initial speed, m/s")
+                 ->check(dds::finite_non_negative());
   cli.add_option("--scenario", scenario, "take the initial speed from this scenario")
       ->check(CLI::ExistingFile)
       ->excludes(v0);
-  cli.add_option("--tau", config.model.tau_s, "actuator time constant, s")->capture_default_str();
+  cli.add_option("--tau", config.model.tau_s, "actuator time constant, s")
+      ->check(dds::finite_positive())
+      ->capture_default_str();
   cli.add_option("--feedback-period-ms", period_ms, "ECU_FB period")->capture_default_str();
   cli.add_option("--command-timeout-ms", timeout_ms, "EcuOk=0 after this long without a command")
       ->capture_default_str();

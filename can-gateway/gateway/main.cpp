@@ -2,6 +2,7 @@
 #include <spdlog/spdlog.h>
 
 #include "platoon/dds/app_main.hpp"
+#include "platoon/dds/cli_checks.hpp"
 #include "platoon/gateway/gateway_app.hpp"
 
 int main(int argc, char** argv) {
@@ -20,7 +21,9 @@ int main(int argc, char** argv) {
       "  can-gateway --interface vcan0 --vehicle 2 --domain 7\n"
       "  can-gateway -i can0 --vehicle 1 --vehicle 2 --fd --max-jerk 5 --watchdog-ms 250 \\\n"
       "              --safe-accel -2 --domain 7\n"
-      "  candump -td vcan0,100:7F0    # watch the command frames\n",
+      "  candump -td vcan0,100:7F0    # watch the command frames\n"
+      "  can-gateway -i can0 --vehicle 0 --vehicle 1 --domain 7 --secure pki/\n"
+      "      (DDS Security: commands for vehicle i only from the identity agent-i)\n",
       "can-gateway"};
   cli.set_version_flag("--version", PLATOON_VERSION);
   gateway::GatewayConfig config;
@@ -33,23 +36,33 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0u, 15u));
   cli.add_flag("--fd", config.fd, "send CAN FD frames (the same 8-byte layout, BRS)");
   dds::add_dds_options(cli, config.domain_id, dds_config_file);
+  dds::SecurityOptions security;
+  dds::add_security_options(cli, security);
   auto& e = config.envelope;
   cli.add_option("--min-accel", e.min_accel_mps2, "envelope: hardest braking, m/s^2")
+      ->check(dds::finite_number())
       ->capture_default_str();
   cli.add_option("--max-accel", e.max_accel_mps2, "envelope: highest acceleration, m/s^2")
+      ->check(dds::finite_number())
       ->capture_default_str();
   cli.add_option("--max-jerk", e.max_jerk_mps3, "envelope: |jerk| between frames, m/s^3")
+      ->check(dds::finite_positive())
       ->capture_default_str();
   cli.add_option("--max-age-ms", max_age_ms,
                  "reject a command whose DDS source timestamp is older than this")
+      ->check(dds::finite_positive())
       ->capture_default_str();
   cli.add_option("--watchdog-ms", watchdog_ms, "no command for this long: send the safe command")
+      ->check(dds::finite_positive())
       ->capture_default_str();
   cli.add_option("--safe-accel", e.safe_accel_mps2, "the watchdog's safe command, m/s^2")
+      ->check(dds::finite_number())
       ->capture_default_str();
   cli.add_option("--safe-period-ms", safe_period_ms, "safe command frame period while tripped")
+      ->check(dds::finite_positive())
       ->capture_default_str();
   cli.add_option("--status-period-ms", status_period_ms, "GW_STATUS frame period")
+      ->check(dds::finite_positive())
       ->capture_default_str();
   cli.add_option("--max-counter-delta", config.max_counter_delta,
                  "feedback counter jump still accepted (frames lost)")
@@ -60,10 +73,14 @@ int main(int argc, char** argv) {
 
   return dds::run_guarded([&] {
     using ms = std::chrono::duration<double, std::milli>;
-    auto ns = [](double v) {
-      return std::chrono::duration_cast<std::chrono::nanoseconds>(ms(v));
-    };
-    config.dds_config_xml = dds::dds_config(dds_config_file);
+    auto ns = [](double v) { return std::chrono::duration_cast<std::chrono::nanoseconds>(ms(v)); };
+    config.dds_config_xml = dds::dds_config(dds_config_file, security, "gateway");
+    if (const auto identity = dds::secure_identity(security, "gateway")) {
+      for (unsigned v : config.vehicles) {
+        const dds::SecureIdentity agent{identity->pki_dir, "agent-" + std::to_string(v)};
+        config.commanders[v] = dds::identity_prefix(dds::identity_files(agent).certificate);
+      }
+    }
     e.max_age = ns(max_age_ms);
     e.watchdog_timeout = ns(watchdog_ms);
     e.safe_period = ns(safe_period_ms);

@@ -1,13 +1,17 @@
 #include "platoon/emulator/emulator_app.hpp"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <map>
+#include <set>
+#include <string_view>
 #include <thread>
 #include <utility>
 
 #include "platoon/core/channel_world.hpp"
+#include "platoon/core/sample_checks.hpp"
 #include "platoon/dds/convert.hpp"
 #include "platoon/dds/stop_signal.hpp"
 #include "platoon/dds/wire.hpp"
@@ -29,7 +33,7 @@ struct EmulatorApp::Dds {
         command_topic(participant, wire::topic::kProfileCommand),
         command_reader(participant, command_topic, wire::Qos::durable_commands()),
         retained_topic(participant, wire::topic::kRetainedProfileCommand),
-        retained_reader(participant, retained_topic, wire::Qos::durable_commands()),
+        retained_reader(participant, retained_topic, wire::Qos::latest_state()),
         ack_topic(participant, wire::topic::kProfileAck),
         ack_writer(participant, ack_topic, wire::Qos::durable_commands()),
         waitset(participant) {
@@ -80,32 +84,98 @@ core::Scenario load_with_overrides(const EmulatorConfig& config) {
 }
 
 platoon_wire_RunStatus make_status(platoon_wire_RunPhase phase, std::uint32_t step,
-                                   const core::ChannelCounters& c) {
-  return platoon_wire_RunStatus{
-      phase, step, c.tx, c.delivered, c.erased, c.unmodeled, c.deadline_misses};
+                                   const core::ChannelCounters& c,
+                                   const core::RejectionCounters& rejected) {
+  return platoon_wire_RunStatus{phase,
+                                step,
+                                c.tx,
+                                c.delivered,
+                                c.erased,
+                                c.unmodeled,
+                                c.deadline_misses,
+                                c.absent,
+                                c.absent_steps,
+                                dds::to_wire(rejected)};
 }
 
-// The agents' Bsms by sender and sequence number, until their step is run.
+// The agents' Bsms by sender and sequence number, until their step is run;
+// which senders are absent (their process is gone) and which asked to rejoin.
 class BsmCollector {
  public:
-  explicit BsmCollector(unsigned vehicles) : pending_(vehicles) {}
+  BsmCollector(unsigned vehicles, core::Clock clock)
+      : pending_(vehicles),
+        absent_(vehicles, false),
+        rejoin_(vehicles, false),
+        last_heard_(vehicles, Clock::now()),
+        realtime_(clock == core::Clock::Realtime),
+        // Lockstep: an honest agent is at most one step ahead (two after an
+        // emulator restart); realtime agents on their own clock may be a few
+        // more while the emulator restarts.
+        window_(realtime_ ? 10 : 2) {}
 
-  void add(const platoon_wire_Bsm& bsm, std::uint32_t current_step) {
-    if (bsm.sender >= pending_.size()) {
-      ++unknown_senders_;
-    } else if (bsm.seq < current_step) {
-      ++late_;  // already accounted for as a deadline miss
-    } else {
-      pending_[bsm.sender].insert_or_assign(bsm.seq, dds::from_wire(bsm));
+  // open: a restarted emulator does not know the agents' step yet, so any
+  // step ahead is in the window.
+  void add(const platoon_wire_Bsm& bsm, std::uint32_t current_step, bool open = false) {
+    const core::BsmInfo info = dds::from_wire(bsm);
+    if (bsm.seq == platoon_wire_BSM_SEQ_REJOIN && bsm.sender < pending_.size()) {
+      // A restarted agent asks to come back; only an absent one can. (It is
+      // not "heard": the dead process it replaces must be declared absent.)
+      if (absent_[bsm.sender]) rejoin_[bsm.sender] = true;
+      return;
     }
+    if (const auto rejection =
+            core::check_bsm(info, n(), current_step, open ? UINT32_MAX : window_)) {
+      if (*rejection == core::Rejection::Replayed && realtime_) {
+        ++late_;  // realtime: a late Bsm, already accounted for as a deadline miss
+        last_heard_[bsm.sender] = Clock::now();
+      } else {
+        rejected_.count(*rejection);
+      }
+      return;
+    }
+    if (!pending_[bsm.sender].emplace(bsm.seq, info).second) {
+      rejected_.count(core::Rejection::Replayed);  // the first Bsm of a step is the one used
+      return;
+    }
+    last_heard_[bsm.sender] = Clock::now();
+    absent_[bsm.sender] = false;  // it was only slow, and it is back on its own
   }
-  // Every sender has its Bsm(k) or is already past step k (then Bsm(k) will
-  // never come: it is missing, not late).
+  // Every present sender has its Bsm(k) or is already past step k (then
+  // Bsm(k) will never come: it is missing, not late).
   bool complete(std::uint32_t k) const {
-    return std::all_of(pending_.begin(), pending_.end(), [k](const auto& by_seq) {
-      return by_seq.contains(k) || (!by_seq.empty() && by_seq.rbegin()->first > k);
-    });
+    for (std::size_t i = 0; i < pending_.size(); ++i) {
+      const auto& by_seq = pending_[i];
+      if (!absent_[i] && !by_seq.contains(k) && (by_seq.empty() || by_seq.rbegin()->first <= k)) {
+        return false;
+      }
+    }
+    return true;
   }
+  // Senders still missing at step k that were not heard from for `silence`
+  // since the step began (before it, nobody could send Bsm(k)) are declared
+  // absent (their process is gone), as long as somebody is left: a platoon
+  // where nobody speaks is a stall, not a run. True if any.
+  bool declare_absent(std::uint32_t k, Clock::time_point step_start,
+                      std::chrono::milliseconds silence) {
+    const auto now = Clock::now();
+    bool any = false;
+    for (std::size_t i = 0; i < pending_.size(); ++i) {
+      if (absent_[i] || pending_[i].contains(k) ||
+          now - std::max(last_heard_[i], step_start) <= silence) {
+        continue;
+      }
+      const auto present = std::count(absent_.begin(), absent_.end(), false);
+      if (present <= 1) break;
+      absent_[i] = true;
+      any = true;
+      ++absences_;
+      spdlog::warn("step {}: vehicle {} absent: no Bsm for {} ms; the run continues without it", k,
+                   i, silence.count());
+    }
+    return any;
+  }
+  // Stepping starts now: discovery time is not silence.
+  void heard_all_now() { std::fill(last_heard_.begin(), last_heard_.end(), Clock::now()); }
   bool every_sender_seen() const {
     return std::none_of(pending_.begin(), pending_.end(), [](const auto& m) { return m.empty(); });
   }
@@ -126,17 +196,35 @@ class BsmCollector {
       }
     }
   }
+  // After step k: a sender that asked to rejoin is present again from k + 1
+  // (its RxFrame(k) says so). Returns whether `sender` rejoined now.
+  bool rejoin_after(unsigned sender, std::uint32_t k) {
+    if (!rejoin_[sender]) return false;
+    rejoin_[sender] = false;
+    absent_[sender] = false;
+    last_heard_[sender] = Clock::now();
+    spdlog::info("step {}: vehicle {} rejoins from step {}", k, sender, k + 1);
+    return true;
+  }
   void log_missing(std::uint32_t k) const {
     for (std::size_t i = 0; i < pending_.size(); ++i) {
-      if (!pending_[i].contains(k)) spdlog::error("  vehicle {}", i);
+      if (!absent_[i] && !pending_[i].contains(k)) spdlog::error("  vehicle {}", i);
     }
   }
+  const std::vector<bool>& absent() const { return absent_; }
   std::uint64_t late() const { return late_; }
-  std::uint64_t unknown_senders() const { return unknown_senders_; }
+  std::uint64_t absences() const { return absences_; }
+  const core::RejectionCounters& rejected() const { return rejected_; }
 
  private:
+  unsigned n() const { return static_cast<unsigned>(pending_.size()); }
   std::vector<std::map<std::uint32_t, core::BsmInfo>> pending_;
-  std::uint64_t late_ = 0, unknown_senders_ = 0;
+  std::vector<bool> absent_, rejoin_;
+  std::vector<Clock::time_point> last_heard_;
+  bool realtime_;
+  std::uint32_t window_;
+  std::uint64_t late_ = 0, absences_ = 0;
+  core::RejectionCounters rejected_;
 };
 
 // Loss profiles injected at runtime: validated, applied at the next step
@@ -151,9 +239,16 @@ class ProfileControl {
 
   void at_step_boundary(std::uint32_t k) {
     // Retained commands (accepted before a restart) first, in their order.
-    retained_.take_each([&](const platoon_wire_ProfileCommand& c) { handle(c, k, true); });
+    retained_.take_each([&](const platoon_wire_ProfileCommand& c, const dds_sample_info_t& info) {
+      if (c.command_id != nullptr && std::string_view(c.command_id) == wire::kEndOfRetainedCommands)
+        retained_from_.insert(info.publication_handle);
+      else
+        handle(c, k, true);
+    });
     commands_.take_each([&](const platoon_wire_ProfileCommand& c) { handle(c, k, false); });
   }
+  // Recorders whose whole set of retained commands has been taken.
+  std::size_t recorders_restored() const { return retained_from_.size(); }
 
  private:
   void handle(const platoon_wire_ProfileCommand& command, std::uint32_t k, bool retained) {
@@ -189,6 +284,7 @@ class ProfileControl {
     ack.profile_id = result.profile_id;
     ack.links = static_cast<uint32_t>(result.links);
     ack.reason = const_cast<char*>(result.reason.c_str());
+    ack.command = command;  // shallow: the sample outlives the write
     if (acks_.write(ack) < 0) spdlog::error("profile {}: could not send the ack", id);
   }
 
@@ -198,6 +294,29 @@ class ProfileControl {
   const core::Scenario& scenario_;
   core::ChannelWorld& world_;
   std::map<std::string, core::SwitchResult> handled_;
+  std::set<dds_instance_handle_t> retained_from_;
+};
+
+// Realtime: how late each tick was served (the step ends when the wall clock
+// passes the tick; a busy host serves it later).
+class TickJitter {
+ public:
+  void note(Clock::duration late) {
+    late_ms_.push_back(std::chrono::duration<double, std::milli>(late).count());
+  }
+  // "p50 0.081 ms p99 0.412 ms max 1.530 ms over 600 ticks"
+  std::string report() {
+    if (late_ms_.empty()) return "no ticks";
+    std::sort(late_ms_.begin(), late_ms_.end());
+    const auto at = [&](double q) {
+      return late_ms_[static_cast<std::size_t>(q * static_cast<double>(late_ms_.size() - 1))];
+    };
+    return fmt::format("p50 {:.3f} ms p99 {:.3f} ms max {:.3f} ms over {} ticks", at(0.5), at(0.99),
+                       late_ms_.back(), late_ms_.size());
+  }
+
+ private:
+  std::vector<double> late_ms_;
 };
 
 platoon_wire_LinkEventBatch batch_of(std::uint32_t k, const std::vector<core::LinkRow>& rows,
@@ -238,12 +357,13 @@ int EmulatorApp::run() {
   Dds d(config_, n);
 
   const auto discovery_deadline = Clock::now() + config_.discovery_timeout;
-  BsmCollector collector(n);
-  auto take_bsms = [&](std::uint32_t k) {
-    return d.bsm_reader.take_each([&](const platoon_wire_Bsm& bsm) { collector.add(bsm, k); });
+  BsmCollector collector(n, scenario_.clock);
+  auto take_bsms = [&](std::uint32_t k, bool open = false) {
+    return d.bsm_reader.take_each(
+        [&](const platoon_wire_Bsm& bsm) { collector.add(bsm, k, open); });
   };
   while (!d.discovered(n, config_.expect_recorders) ||
-         (config_.resume && (take_bsms(0) >= 0) && !collector.every_sender_seen())) {
+         (config_.resume && (take_bsms(0, true) >= 0) && !collector.every_sender_seen())) {
     if (int sig = dds::stop_signal()) return 128 + sig;
     if (Clock::now() > discovery_deadline) {
       spdlog::error("discovery timed out after {} ms: {} of {} agents' Bsm writers matched",
@@ -253,35 +373,67 @@ int EmulatorApp::run() {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   const std::uint32_t first_step = config_.resume ? collector.earliest_latest_seq() : 0;
+  collector.heard_all_now();
   spdlog::info("{}: {} vehicles, steps {}..{}, {} clock, channel {}, seed {}", scenario_.name, n,
                first_step, steps, core::to_string(scenario_.clock),
                core::model_name(scenario_.channel), scenario_.seed);
 
   core::ChannelWorld world(scenario_);
   ProfileControl control(d.retained_reader, d.command_reader, d.ack_writer, scenario_, world);
+  if (config_.resume) {
+    // The recorders keep the profile commands accepted before the restart
+    // (transient local); the resumed steps must run with them, so take them
+    // all -- up to each recorder's end marker -- before the first step.
+    while (control.recorders_restored() < config_.expect_recorders) {
+      if (int sig = dds::stop_signal()) return 128 + sig;
+      if (Clock::now() > discovery_deadline) {
+        spdlog::error("resume: {} of {} recorders' retained profiles received",
+                      control.recorders_restored(), config_.expect_recorders);
+        return 3;
+      }
+      control.at_step_boundary(first_step);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
   const bool realtime = scenario_.clock == core::Clock::Realtime;
   const auto step_period =
       std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(scenario_.step_s));
-  const auto start = Clock::now();
+  auto start = Clock::now();
 
   std::vector<std::optional<core::BsmInfo>> bsms(n);
   std::vector<platoon_wire_DeliveredBsm> delivered_storage;
   std::vector<platoon_wire_LinkEvent> event_storage;
   std::uint64_t write_errors = 0;
+  TickJitter jitter;
   std::vector<long> logged_itt(n, std::lround(scenario_.step_s * 1e3));
 
   for (std::uint32_t k = first_step; k < steps; ++k) {
-    const auto tick = start + step_period * (k - first_step + 1);
-    auto last_progress = Clock::now();
+    // A function of `start`: the first step moves it (see below).
+    const auto tick = [&] { return start + step_period * (k - first_step + 1); };
+    const auto step_start = Clock::now();
+    auto last_progress = step_start;
     for (;;) {
       if (take_bsms(k) > 0) last_progress = Clock::now();
       const bool complete = collector.complete(k);
       if (int sig = dds::stop_signal()) return 128 + sig;
       const auto now = Clock::now();
+      if (realtime && k == first_step && !complete &&
+          now - last_progress < config_.discovery_timeout) {
+        // The realtime clock starts with the first step every agent has
+        // reported in: right after discovery a large platoon's processes are
+        // still busy with each other's endpoints, and a tick missed then
+        // would put every agent on its own clock from the start.
+        d.waitset.wait(std::chrono::milliseconds(10));
+        start = Clock::now() - step_period;
+        continue;
+      }
       if (realtime) {
         // The wall clock, not the agents, ends a realtime step.
-        if (now >= tick) break;
-        const auto wait = std::min<Clock::duration>(tick - now, std::chrono::milliseconds(100));
+        if (now >= tick()) {
+          jitter.note(now - tick());
+          break;
+        }
+        const auto wait = std::min<Clock::duration>(tick() - now, std::chrono::milliseconds(100));
         if (complete) {
           std::this_thread::sleep_for(wait);
         } else {
@@ -289,45 +441,56 @@ int EmulatorApp::run() {
         }
       } else {
         if (complete) break;
+        // A HIL user expects the platoon to go on without a dead agent.
+        if (collector.declare_absent(k, step_start, config_.absent_timeout)) continue;
         if (now - last_progress > config_.stall_timeout) {
           spdlog::error("step {}: no Bsm for {} ms; missing from vehicles:", k,
                         config_.stall_timeout.count());
           collector.log_missing(k);
-          d.status_writer.write(make_status(platoon_wire_PHASE_ABORTED, k, world.counters()));
+          d.status_writer.write(
+              make_status(platoon_wire_PHASE_ABORTED, k, world.counters(), collector.rejected()));
           return 3;
         }
         d.waitset.wait(std::chrono::milliseconds(100));
       }
     }
+    // Realtime: silence counts across ticks (a step is shorter than it).
+    if (realtime) collector.declare_absent(k, Clock::time_point{}, config_.absent_timeout);
     collector.take(k, bsms);
     control.at_step_boundary(k);
 
-    const core::WorldStep out = world.step(k, bsms);
+    const core::WorldStep out = world.step(k, bsms, collector.absent());
     log_itt_changes(world, k, logged_itt);
     for (unsigned i = 0; i < n; ++i) {
-      if (d.rx_writers[i].write(
-              dds::to_wire(i, out.frames[i], scenario_.step_s, delivered_storage)) < 0) {
-        ++write_errors;
-      }
+      platoon_wire_RxFrame frame =
+          dds::to_wire(i, out.frames[i], scenario_.step_s, delivered_storage);
+      frame.own_x_m = out.truth[i].x_m;
+      frame.own_v_mps = out.truth[i].v_mps;
+      frame.own_a_mps2 = out.truth[i].a_mps2;
+      frame.rejoined = collector.rejoin_after(i, k);
+      if (d.rx_writers[i].write(frame) < 0) ++write_errors;
     }
     if (d.link_writer.write(batch_of(k, out.events, event_storage)) < 0) ++write_errors;
     if (k % 10 == 9) {
-      d.status_writer.write(make_status(platoon_wire_PHASE_RUNNING, k, world.counters()));
+      d.status_writer.write(
+          make_status(platoon_wire_PHASE_RUNNING, k, world.counters(), collector.rejected()));
     }
   }
 
   const core::ChannelCounters& c = world.counters();
-  d.status_writer.write(make_status(platoon_wire_PHASE_FINISHED, steps - 1, c));
+  d.status_writer.write(
+      make_status(platoon_wire_PHASE_FINISHED, steps - 1, c, collector.rejected()));
   // Make sure agents and recorders have everything before the writers go away.
   for (auto& writer : d.rx_writers) writer.wait_for_acks(DDS_SECS(10));
   d.link_writer.wait_for_acks(DDS_SECS(10));
   d.status_writer.wait_for_acks(DDS_SECS(10));
   d.ack_writer.wait_for_acks(DDS_SECS(2));
   spdlog::info(
-      "finished: tx {} delivered {} erased {} unmodeled {} deadline misses {} late {} "
-      "unknown senders {} write errors {}",
-      c.tx, c.delivered, c.erased, c.unmodeled, c.deadline_misses, collector.late(),
-      collector.unknown_senders(), write_errors);
+      "finished: tx {} delivered {} erased {} unmodeled {} absent {} deadline misses {} late {} "
+      "absences {} write errors {}; rejected Bsms: {}",
+      c.tx, c.delivered, c.erased, c.unmodeled, c.absent, c.deadline_misses, collector.late(),
+      collector.absences(), write_errors, collector.rejected().to_string());
+  if (realtime) spdlog::info("tick jitter {}", jitter.report());
   return write_errors == 0 ? 0 : 4;
 }
 

@@ -7,14 +7,18 @@ namespace platoon::core {
 namespace {
 
 // Where a vehicle whose BSM is missing is believed to be: its last known state
-// carried forward at constant acceleration (the emulator is the world, and a
-// late process does not stop its car).
-BsmInfo carried_forward(const BsmInfo& last, std::uint32_t step, double step_s) {
+// carried forward (the emulator is the world, and a late or dead process does
+// not stop its car): at constant acceleration up to the obsolescence horizon,
+// then at constant speed, so that a long absence does not drive it backwards.
+BsmInfo carried_forward(const BsmInfo& last, std::uint32_t step, double step_s,
+                        double accelerate_s) {
   const double dt = static_cast<double>(step - last.step) * step_s;
+  const double ta = std::min(dt, accelerate_s);
   BsmInfo now = last;
   now.step = step;
-  now.x_m = last.x_m + last.v_mps * dt + 0.5 * last.a_mps2 * dt * dt;
-  now.v_mps = last.v_mps + last.a_mps2 * dt;
+  now.v_mps = last.v_mps + last.a_mps2 * ta;
+  now.x_m = last.x_m + last.v_mps * ta + 0.5 * last.a_mps2 * ta * ta + now.v_mps * (dt - ta);
+  if (dt > ta) now.a_mps2 = 0.0;
   return now;
 }
 
@@ -137,17 +141,22 @@ void ChannelWorld::apply_schedule(std::uint32_t k) {
   }
 }
 
-WorldStep ChannelWorld::step(std::uint32_t k, std::span<const std::optional<BsmInfo>> bsms) {
+WorldStep ChannelWorld::step(std::uint32_t k, std::span<const std::optional<BsmInfo>> bsms,
+                             const std::vector<bool>& absent) {
   apply_schedule(k);
   const unsigned n = scenario_->vehicles;
-  std::vector<BsmInfo> truth(n);
+  const auto is_absent = [&](unsigned i) { return i < absent.size() && absent[i]; };
+  WorldStep out;
+  std::vector<BsmInfo>& truth = out.truth;
+  truth.resize(n);
   for (unsigned i = 0; i < n; ++i) {
     if (i < bsms.size() && bsms[i]) {
       truth[i] = *bsms[i];
       last_known_[i] = *bsms[i];
     } else {
-      truth[i] = carried_forward(*last_known_[i], k, scenario_->step_s);
-      ++counters_.deadline_misses;
+      truth[i] = carried_forward(*last_known_[i], k, scenario_->step_s,
+                                 scenario_->controller.obsolete_after_s);
+      ++(is_absent(i) ? counters_.absent_steps : counters_.deadline_misses);
     }
   }
   for (unsigned i = 0; i < n; ++i) {
@@ -160,7 +169,6 @@ WorldStep ChannelWorld::step(std::uint32_t k, std::span<const std::optional<BsmI
     schedulers_[i].update(in_range, cc_);
   }
 
-  WorldStep out;
   out.frames.resize(n);
   for (unsigned i = 0; i < n; ++i) {
     out.frames[i].step = k;
@@ -191,7 +199,11 @@ WorldStep ChannelWorld::step(std::uint32_t k, std::span<const std::optional<BsmI
                 static_cast<std::uint16_t>(std::lround(sender.itt_ms())),
                 link_profile_[l]};
     ++counters_.tx;
-    if (!arrived) {
+    if (!arrived && is_absent(link.sender)) {
+      row.outcome = LinkOutcome::Absent;
+      row.reason = LossReason::SenderAbsent;
+      ++counters_.absent;
+    } else if (!arrived) {
       row.outcome = LinkOutcome::Unmodeled;
       row.reason = LossReason::DeadlineMiss;
       ++counters_.unmodeled;

@@ -46,6 +46,8 @@ const char* to_string(LossReason reason) {
       return "deadline_miss";
     case LossReason::DdsGap:
       return "dds_gap";
+    case LossReason::SenderAbsent:
+      return "sender_absent";
   }
   return "?";
 }

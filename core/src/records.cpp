@@ -28,11 +28,11 @@ constexpr std::string_view kLinkColumns[] = {"step",    "sender", "receiver",  "
                                              "itt_ms",  "profile"};
 
 constexpr LinkOutcome kOutcomes[] = {LinkOutcome::Delivered, LinkOutcome::Erased,
-                                     LinkOutcome::Unmodeled};
+                                     LinkOutcome::Unmodeled, LinkOutcome::Absent};
 constexpr LossReason kReasons[] = {
-    LossReason::None,         LossReason::IpgGap,       LossReason::Iid,
-    LossReason::GeGood,       LossReason::GeBad,        LossReason::Trace,
-    LossReason::NotScheduled, LossReason::DeadlineMiss, LossReason::DdsGap};
+    LossReason::None,   LossReason::IpgGap,      LossReason::Iid,          LossReason::GeGood,
+    LossReason::GeBad,  LossReason::Trace,       LossReason::NotScheduled, LossReason::DeadlineMiss,
+    LossReason::DdsGap, LossReason::SenderAbsent};
 
 void write_file(const std::filesystem::path& file, const std::string& text) {
   std::ofstream out(file, std::ios::binary | std::ios::trunc);
@@ -151,6 +151,8 @@ const char* to_string(LinkOutcome outcome) {
       return "erased";
     case LinkOutcome::Unmodeled:
       return "unmodeled";
+    case LinkOutcome::Absent:
+      return "absent";
   }
   return "?";
 }

@@ -49,4 +49,33 @@ void add_dds_options(CLI::App& cli, std::uint32_t& domain_id, std::string& dds_c
       ->check(CLI::ExistingFile);
 }
 
+void add_security_options(CLI::App& cli, SecurityOptions& options) {
+  cli.add_option("--secure", options.pki_dir,
+                 "DDS Security (authentication, access control, encryption) with the PKI in "
+                 "this directory (make one with scripts/make-pki.sh DIR)");
+  cli.add_option("--identity", options.identity,
+                 "with --secure: the identity to use (default: this process's own)");
+}
+
+std::optional<SecureIdentity> secure_identity(const SecurityOptions& options,
+                                              const std::string& default_identity) {
+  if (options.pki_dir.empty()) {
+    if (!options.identity.empty())
+      throw core::ConfigError(options.identity, "--identity", "needs --secure DIR");
+    return std::nullopt;
+  }
+  return SecureIdentity{options.pki_dir,
+                        options.identity.empty() ? default_identity : options.identity};
+}
+
+std::string dds_config(const std::string& file_or_empty, const SecurityOptions& options,
+                       const std::string& default_identity) {
+  const std::optional<SecureIdentity> identity = secure_identity(options, default_identity);
+  std::string xml = dds_config(file_or_empty);
+  if (!identity) return xml;
+  xml = secure_config_xml(xml, *identity);
+  spdlog::info("DDS Security on: identity {} of {}", identity->name, identity->pki_dir.string());
+  return xml;
+}
+
 }  // namespace platoon::dds

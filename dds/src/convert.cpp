@@ -127,13 +127,29 @@ void set_target(platoon_wire_ProfileCommand& command, const core::ProfileTarget&
 }
 
 platoon_wire_VehicleState to_wire(const core::StateRow& row) {
-  return platoon_wire_VehicleState{
-      static_cast<uint16_t>(row.vehicle), row.step, row.x_m, row.v_mps, row.a_mps2, row.u_mps2};
+  return platoon_wire_VehicleState{static_cast<uint16_t>(row.vehicle),
+                                   row.step,
+                                   row.x_m,
+                                   row.v_mps,
+                                   row.a_mps2,
+                                   row.u_mps2,
+                                   {},
+                                   false};
 }
 
 core::StateRow from_wire(const platoon_wire_VehicleState& state) {
   return core::StateRow{state.step,  state.vehicle, state.x_m,
                         state.v_mps, state.a_mps2,  state.u_mps2};
+}
+
+platoon_wire_Rejections to_wire(const core::RejectionCounters& c) {
+  return platoon_wire_Rejections{c.non_finite, c.unknown_id, c.replayed, c.out_of_window,
+                                 c.malformed};
+}
+
+core::RejectionCounters from_wire(const platoon_wire_Rejections& r) {
+  return core::RejectionCounters{r.non_finite, r.unknown_id, r.replayed, r.out_of_window,
+                                 r.malformed};
 }
 
 }  // namespace platoon::dds

@@ -1,6 +1,8 @@
 #include "platoon/launcher/recorder.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <set>
 
 #include "platoon/dds/convert.hpp"
@@ -24,7 +26,7 @@ struct Recorder::Dds {
         ack_topic(participant, wire::topic::kProfileAck),
         ack_reader(participant, ack_topic, wire::Qos::durable_commands()),
         retained_topic(participant, wire::topic::kRetainedProfileCommand),
-        retained_writer(participant, retained_topic, wire::Qos::durable_commands()),
+        retained_writer(participant, retained_topic, wire::Qos::latest_state()),
         waitset(participant) {
     waitset.attach(state_reader);
     waitset.attach(link_reader);
@@ -71,6 +73,25 @@ struct OwnedCommand {
   std::vector<uint8_t> payload_;
 };
 
+// Why a LinkEventBatch cannot be this run's (nullopt: it can).
+std::optional<core::Rejection> check_batch(const platoon_wire_LinkEventBatch& batch,
+                                           const std::vector<core::LinkId>& links) {
+  if (!links.empty() && batch.events._length != links.size()) return core::Rejection::Malformed;
+  for (uint32_t i = 0; i < batch.events._length; ++i) {
+    const platoon_wire_LinkEvent& e = batch.events._buffer[i];
+    if (!links.empty() && (e.sender != links[i].sender || e.receiver != links[i].receiver)) {
+      return core::Rejection::UnknownId;
+    }
+    if (!std::isfinite(e.distance_m)) return core::Rejection::NonFinite;
+    if (e.step != batch.step || e.seq != batch.step ||
+        static_cast<int>(e.outcome) > static_cast<int>(platoon_wire_OUTCOME_ABSENT) ||
+        static_cast<int>(e.reason) > static_cast<int>(platoon_wire_REASON_SENDER_ABSENT)) {
+      return core::Rejection::Malformed;
+    }
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 // Commands and acks arrive on different topics, in either order.
@@ -80,23 +101,72 @@ struct Recorder::Commands {
   std::set<std::string> retained;
 };
 
+namespace {
+
+void write_end_of_retained(wire::Writer<platoon_wire_ProfileCommand>& writer) {
+  platoon_wire_ProfileCommand marker{};
+  marker.command_id = const_cast<char*>(wire::kEndOfRetainedCommands);
+  writer.write(marker);
+}
+
+}  // namespace
+
 Recorder::Recorder(std::uint32_t domain_id, const std::string& dds_config_xml)
     : dds_(std::make_unique<Dds>(domain_id, dds_config_xml)),
-      commands_(std::make_unique<Commands>()) {}
+      commands_(std::make_unique<Commands>()) {
+  write_end_of_retained(dds_->retained_writer);
+}
 
 Recorder::~Recorder() = default;
+
+void Recorder::validate_for(const core::Scenario& scenario) {
+  vehicles_ = scenario.vehicles;
+  comm_links_ = scenario.links();
+}
+
+core::RejectionCounters Recorder::agents_rejected() const {
+  core::RejectionCounters sum;
+  for (const auto& [vehicle, c] : agents_rejected_) {
+    sum.non_finite += c.non_finite;
+    sum.unknown_id += c.unknown_id;
+    sum.replayed += c.replayed;
+    sum.out_of_window += c.out_of_window;
+    sum.malformed += c.malformed;
+  }
+  return sum;
+}
 
 std::size_t Recorder::poll(std::chrono::milliseconds timeout) {
   dds_->waitset.wait(timeout);
   std::size_t taken = 0;
   dds_->state_reader.take_each([&](const platoon_wire_VehicleState& s) {
-    states_.push_back(wire::from_wire(s));
     ++taken;
+    const core::StateRow row = wire::from_wire(s);
+    const auto last = last_state_step_.find(row.vehicle);
+    if (const auto rejection = core::check_state(
+            row, vehicles_.value_or(std::numeric_limits<unsigned>::max()),
+            last == last_state_step_.end() ? std::nullopt
+                                           : std::optional<std::uint32_t>(last->second))) {
+      rejected_.count(*rejection);
+      return;
+    }
+    last_state_step_[row.vehicle] = row.step;
+    states_.push_back(row);
+    if (s.own_clock) ++own_clock_steps_;
+    // Counts only grow: the newest report of an agent is its total so far.
+    core::RejectionCounters& agent = agents_rejected_[row.vehicle];
+    const core::RejectionCounters reported = wire::from_wire(s.rejected);
+    if (reported.total() >= agent.total()) agent = reported;
   });
   dds_->link_reader.take_each([&](const platoon_wire_LinkEventBatch& batch) {
     ++taken;
     if (last_link_step_ && batch.step <= *last_link_step_) {
       ++repeated_link_batches_;
+      rejected_.count(core::Rejection::Replayed);
+      return;
+    }
+    if (const auto rejection = check_batch(batch, comm_links_)) {
+      rejected_.count(*rejection);
       return;
     }
     last_link_step_ = batch.step;
@@ -125,13 +195,19 @@ std::size_t Recorder::poll(std::chrono::milliseconds timeout) {
       return e.command_id == s.command_id && e.accepted == s.accepted;
     });
     if (!repeat) switches_.push_back(s);
-    if (s.accepted) commands_->accepted.insert(s.command_id);
+    if (s.accepted) {
+      commands_->accepted.insert(s.command_id);
+      // The ack carries the command: retained even if the operator's sample
+      // never reached this recorder.
+      if (a.command.command_id != nullptr) commands_->seen.try_emplace(s.command_id, a.command);
+    }
     ++taken;
   });
   for (const std::string& id : commands_->accepted) {
     auto it = commands_->seen.find(id);
     if (it != commands_->seen.end() && commands_->retained.insert(id).second) {
       dds_->retained_writer.write(it->second.sample());
+      write_end_of_retained(dds_->retained_writer);
     }
   }
   return taken;

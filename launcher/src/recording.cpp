@@ -2,9 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 
+#include "platoon/dds/convert.hpp"
 #include "platoon/dds/stop_signal.hpp"
 #include "platoon/launcher/summary.hpp"
 
@@ -24,9 +26,19 @@ ExpectedRecords expected_records(const core::Scenario& scenario) {
   return ExpectedRecords{steps * scenario.vehicles, steps * scenario.links().size()};
 }
 
+namespace {
+// States an absent agent never published are not expected. The step at which
+// an agent died may have its Bsm but no state, so allow one per absence.
+std::size_t states_expected(const Recorder& recorder, const ExpectedRecords& expected) {
+  if (!recorder.status() || recorder.status()->absent_steps == 0) return expected.states;
+  return expected.states - std::min<std::size_t>(expected.states, recorder.status()->absent_steps);
+}
+}  // namespace
+
 bool recording_complete(const Recorder& recorder, const ExpectedRecords& expected) {
-  return recorder.states().size() >= expected.states && recorder.links().size() >= expected.links &&
-         recorder.status() && recorder.status()->phase == platoon_wire_PHASE_FINISHED;
+  return recorder.states().size() >= states_expected(recorder, expected) &&
+         recorder.links().size() >= expected.links && recorder.status() &&
+         recorder.status()->phase == platoon_wire_PHASE_FINISHED;
 }
 
 void StepClock::note(const Recorder& recorder, std::size_t expected_states) {
@@ -49,7 +61,15 @@ int finish_recording(Recorder& recorder, const core::Scenario& scenario,
   timing.wall_seconds = seconds(SteadyClock::now() - wall_start);
   if (steps.first) timing.startup_seconds = seconds(*steps.first - wall_start);
   if (steps.first && steps.last) timing.stepping_seconds = seconds(*steps.last - *steps.first);
-  if (recorder.states().size() != expected.states || recorder.links().size() != expected.links) {
+  // With absent agents (status().absent_steps > 0) fewer states are expected;
+  // every recorded one is still checked (one per vehicle and step).
+  const std::size_t min_states =
+      states_expected(recorder, expected) -
+      std::min<std::size_t>(
+          states_expected(recorder, expected),
+          recorder.status() && recorder.status()->absent_steps > 0 ? scenario.vehicles : 0);
+  if (recorder.states().size() < min_states || recorder.states().size() > expected.states ||
+      recorder.links().size() != expected.links) {
     std::cerr << fmt::format(
         "platoon: run failed: recorded {} of {} vehicle states and {} of {} link events\n",
         recorder.states().size(), expected.states, recorder.links().size(), expected.links);
@@ -57,15 +77,22 @@ int finish_recording(Recorder& recorder, const core::Scenario& scenario,
   }
   const LinkAccounting a = account(recorder.links());
   if (!recorder.status() || recorder.status()->phase != platoon_wire_PHASE_FINISHED ||
-      recorder.status()->tx != a.tx || recorder.status()->unmodeled != a.unmodeled) {
+      recorder.status()->tx != a.tx || recorder.status()->unmodeled != a.unmodeled ||
+      recorder.status()->absent != a.absent) {
     std::cerr << "platoon: run failed: the emulator's final accounting does not match the "
                  "recorded link events\n";
     return 1;
   }
   std::vector<core::StateRow> states = recorder.take_states();
   std::vector<core::LinkRow> links = recorder.take_links();
+  FaultCounters faults;
+  faults.absent_steps = recorder.status()->absent_steps;
+  faults.own_clock_steps = recorder.own_clock_steps();
+  faults.emulator = dds::from_wire(recorder.status()->rejected);
+  faults.agents = recorder.agents_rejected();
+  faults.recorder = recorder.rejected();
   const nlohmann::ordered_json summary =
-      make_summary(scenario, states, links, timing, recorder.profile_switches());
+      make_summary(scenario, states, links, timing, recorder.profile_switches(), faults);
   std::filesystem::create_directories(out_dir);
   core::write_states_csv(out_dir / "states.csv", std::move(states));
   core::write_links_csv(out_dir / "links.csv", std::move(links));
@@ -78,6 +105,7 @@ int record_platoon(const RecordOptions& options) {
   const core::Scenario scenario = core::load_scenario(options.scenario_file);
   const ExpectedRecords expected = expected_records(scenario);
   Recorder recorder(options.domain_id, options.dds_config_xml);
+  recorder.validate_for(scenario);
   std::cerr << fmt::format("[platoon record] {}: waiting for {} vehicles on DDS domain {}\n",
                            scenario.name, scenario.vehicles, options.domain_id);
   const auto wall_start = SteadyClock::now();

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "platoon/dds/participant.hpp"
+#include "platoon/dds/security.hpp"
 #include "platoon/dds/stop_signal.hpp"
 #include "platoon/launcher/child_process.hpp"
 #include "platoon/launcher/recorder.hpp"
@@ -60,20 +61,37 @@ std::vector<std::string> wrapped(const std::string& wrap, const std::string& chi
   return out;
 }
 
+// The identities of a secure run, by child name ("emulator", "agent-3"): the
+// child's own DDS Security identity has the same name.
+std::vector<std::string> child_names(const core::Scenario& scenario) {
+  std::vector<std::string> names = {"emulator"};
+  for (unsigned i = 0; i < scenario.vehicles; ++i) names.push_back(fmt::format("agent-{}", i));
+  return names;
+}
+
 std::vector<ChildProcess> start_children(const RunOptions& options, const core::Scenario& scenario,
                                          std::uint32_t domain_id,
                                          const std::filesystem::path& dds_config_file) {
   const std::string scenario_path = std::filesystem::absolute(options.scenario_file).string();
   const std::filesystem::path logs = options.out_dir / "logs";
   std::filesystem::create_directories(logs);
-  const std::vector<std::string> dds_args = {"--domain", std::to_string(domain_id), "--dds-config",
-                                             dds_config_file.string()};
+  // --dds-config, then (secure runs) --secure DIR --identity <child name>.
+  auto dds_args = [&](const std::string& child) {
+    std::vector<std::string> args = {"--domain", std::to_string(domain_id), "--dds-config",
+                                     dds_config_file.string()};
+    if (!options.secure_dir.empty()) {
+      args.insert(args.end(), {"--secure", std::filesystem::absolute(options.secure_dir).string(),
+                               "--identity", child});
+    }
+    return args;
+  };
   std::vector<ChildProcess> children;
   children.reserve(scenario.vehicles + 1);
 
   std::vector<std::string> emulator = {(options.bin_dir / "channel-emulator").string(),
                                        "--scenario", scenario_path, "--expect-recorders", "1"};
-  emulator.insert(emulator.end(), dds_args.begin(), dds_args.end());
+  const std::vector<std::string> emulator_dds = dds_args("emulator");
+  emulator.insert(emulator.end(), emulator_dds.begin(), emulator_dds.end());
   if (options.seed) emulator.insert(emulator.end(), {"--seed", std::to_string(*options.seed)});
   if (options.clock) emulator.insert(emulator.end(), {"--clock", core::to_string(*options.clock)});
   children.emplace_back("channel-emulator", wrapped(options.wrap, "emulator", emulator),
@@ -87,7 +105,8 @@ std::vector<ChildProcess> start_children(const RunOptions& options, const core::
                                       std::to_string(i),
                                       "--expect-recorders",
                                       "1"};
-    agent.insert(agent.end(), dds_args.begin(), dds_args.end());
+    const std::vector<std::string> agent_dds = dds_args(fmt::format("agent-{}", i));
+    agent.insert(agent.end(), agent_dds.begin(), agent_dds.end());
     const std::string name = fmt::format("vehicle-agent {}", i);
     children.emplace_back(name, wrapped(options.wrap, fmt::format("agent-{}", i), agent),
                           logs / fmt::format("vehicle-agent-{}.log", i));
@@ -136,12 +155,25 @@ int run_platoon(const RunOptions& options) {
   const std::uint32_t domain_id =
       options.domain_id.value_or(1 + static_cast<std::uint32_t>(getpid()) % 200);
 
-  Recorder recorder(domain_id, xml);
+  // A secure run checks every identity before it starts anything: a broken
+  // PKI is bad input (exit 2) naming the file, not a child dying at start-up.
+  std::string recorder_xml = xml;
+  std::string inject_secure;
+  if (!options.secure_dir.empty()) {
+    for (const std::string& name : child_names(scenario))
+      dds::check_identity({options.secure_dir, name});
+    recorder_xml = dds::secure_config_xml(xml, {options.secure_dir, "recorder"});
+    inject_secure = " --secure " + std::filesystem::absolute(options.secure_dir).string();
+  }
+  Recorder recorder(domain_id, recorder_xml);
+  recorder.validate_for(scenario);
   if (options.progress) {
     std::cerr << fmt::format(
-        "[platoon] {}: {} vehicles on DDS domain {} (inject with: platoon inject PROFILE "
-        "--domain {} --dds-config {})\n",
-        scenario.name, scenario.vehicles, domain_id, domain_id, dds_config_file.string());
+        "[platoon] {}: {} vehicles on DDS domain {}{} (inject with: platoon inject PROFILE "
+        "--domain {} --dds-config {}{})\n",
+        scenario.name, scenario.vehicles, domain_id,
+        options.secure_dir.empty() ? "" : ", DDS Security on", domain_id, dds_config_file.string(),
+        inject_secure);
   }
   const auto wall_start = SteadyClock::now();
   std::vector<ChildProcess> children =

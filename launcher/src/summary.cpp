@@ -21,19 +21,49 @@ LinkAccounting account(const std::vector<core::LinkRow>& links) {
       case core::LinkOutcome::Unmodeled:
         ++a.unmodeled;
         break;
+      case core::LinkOutcome::Absent:
+        ++a.absent;
+        break;
     }
   }
   return a;
 }
 
+namespace {
+
+// The metrics need every vehicle at a step: steps where an agent was absent
+// are left out of them.
+std::vector<core::StateRow> complete_steps(const std::vector<core::StateRow>& states,
+                                           unsigned vehicles) {
+  std::map<std::uint32_t, unsigned> per_step;
+  for (const core::StateRow& row : states) ++per_step[row.step];
+  std::vector<core::StateRow> out;
+  out.reserve(states.size());
+  for (const core::StateRow& row : states) {
+    if (per_step[row.step] == vehicles) out.push_back(row);
+  }
+  return out;
+}
+
+nlohmann::ordered_json to_json(const core::RejectionCounters& c) {
+  return {{"non_finite", c.non_finite},
+          {"unknown_id", c.unknown_id},
+          {"replayed", c.replayed},
+          {"out_of_window", c.out_of_window},
+          {"malformed", c.malformed}};
+}
+
+}  // namespace
+
 nlohmann::ordered_json make_summary(const core::Scenario& scenario,
                                     const std::vector<core::StateRow>& states,
                                     const std::vector<core::LinkRow>& links,
                                     const RunTiming& timing,
-                                    const std::vector<ProfileSwitch>& switches) {
+                                    const std::vector<ProfileSwitch>& switches,
+                                    const FaultCounters& faults) {
   const LinkAccounting a = account(links);
-  const core::PlatoonMetrics m =
-      core::compute_metrics(states, scenario.vehicles, scenario.desired_gap_m);
+  const core::PlatoonMetrics m = core::compute_metrics(complete_steps(states, scenario.vehicles),
+                                                       scenario.vehicles, scenario.desired_gap_m);
   const double sim_seconds = static_cast<double>(scenario.steps()) * scenario.step_s;
   nlohmann::ordered_json j;
   j["scenario"] = scenario.name;
@@ -55,6 +85,9 @@ nlohmann::ordered_json make_summary(const core::Scenario& scenario,
   j["delivered"] = a.delivered;
   j["erased"] = a.erased;
   j["unmodeled_loss"] = a.unmodeled;
+  // BSMs of agents whose process was gone: tx = delivered + erased +
+  // unmodeled_loss + absent.
+  j["absent"] = a.absent;
   j["delivery_ratio"] =
       a.tx > 0 ? static_cast<double>(a.delivered) / static_cast<double>(a.tx) : 1.0;
   j["mean_abs_spacing_error_m"] = m.mean_abs_spacing_error_m;
@@ -86,13 +119,19 @@ nlohmann::ordered_json make_summary(const core::Scenario& scenario,
                            {"reason", s.reason}});
   }
   j["profile_switches"] = switch_json;
+  j["states"] = states.size();
+  j["absent_steps"] = faults.absent_steps;
+  j["own_clock_steps"] = faults.own_clock_steps;
+  j["rejected_samples"] = {{"emulator", to_json(faults.emulator)},
+                           {"agents", to_json(faults.agents)},
+                           {"recorder", to_json(faults.recorder)}};
   return j;
 }
 
 std::string human_summary(const nlohmann::ordered_json& s) {
   const auto num = [&](const char* key) { return s[key].get<double>(); };
   const auto count = [&](const char* key) { return s[key].get<std::uint64_t>(); };
-  return fmt::format(
+  std::string text = fmt::format(
       "{}: {} vehicles, {} steps ({:.1f} s simulated) in {:.2f} s wall ({:.0f}x real time; "
       "{:.3f} ms/step after {:.2f} s start-up)\n"
       "  channel {}: tx {}  delivered {}  erased {}  unmodeled {}  (delivery ratio {:.3f})\n"
@@ -103,6 +142,23 @@ std::string human_summary(const nlohmann::ordered_json& s) {
       s["channel"].get<std::string>(), count("tx"), count("delivered"), count("erased"),
       count("unmodeled_loss"), num("delivery_ratio"), num("mean_abs_spacing_error_m"),
       num("max_abs_spacing_error_m"), num("mean_speed_diff_mps"), num("mean_accel_diff_mps2"));
+  // Faults survived and samples dropped: a line only when there were any.
+  if (!s.contains("rejected_samples")) return text;
+  std::uint64_t rejected[3] = {};
+  const char* who[3] = {"emulator", "agents", "recorder"};
+  for (int i = 0; i < 3; ++i) {
+    for (const auto& item : s["rejected_samples"][who[i]].items()) {
+      rejected[i] += item.value().get<std::uint64_t>();
+    }
+  }
+  if (count("absent") + count("own_clock_steps") + rejected[0] + rejected[1] + rejected[2] > 0) {
+    text += fmt::format(
+        "\n  faults: absent {} (over {} vehicle steps)  own-clock steps {}  rejected samples: "
+        "emulator {} agents {} recorder {}",
+        count("absent"), count("absent_steps"), count("own_clock_steps"), rejected[0], rejected[1],
+        rejected[2]);
+  }
+  return text;
 }
 
 }  // namespace platoon::launcher

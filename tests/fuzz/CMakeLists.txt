@@ -27,12 +27,18 @@ else()
     return()
   endif()
   add_test(NAME fuzz.short_run
-           COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh"
+           COMMAND "${PROJECT_SOURCE_DIR}/scripts/fault-table.sh" row
+                   --out "${PLATOON_FAULT_TABLE_DIR}/fuzz.short_run.json"
+                   --fault "fuzzed decoders: scenario, profile, trace, CAN codec, DBC"
+                   --tried "libFuzzer, 15 s per target from the seed corpus, ASan + UBSan"
+                   --outcome "no crash, no sanitizer report; earlier finds are regression tests"
+                   --verdict "survived" --
+                   "${CMAKE_CURRENT_SOURCE_DIR}/run_fuzz.sh"
                    --source "${PROJECT_SOURCE_DIR}"
                    --build "${PROJECT_BINARY_DIR}/fuzz-clang"
                    --seconds 15 --cmake "${CMAKE_COMMAND}")
   # The clang build is about half of it: keep the ctest away from the
   # preset's 600 s default only if the machine is very slow.
   set_tests_properties(fuzz.short_run PROPERTIES LABELS "fuzz;unit" TIMEOUT 900
-                       RUN_SERIAL FALSE)
+                       RUN_SERIAL FALSE FIXTURES_SETUP fault_rows)
 endif()

@@ -5,15 +5,17 @@ target_link_libraries(integration_tests PRIVATE platoon::launcher platoon::core 
                       nlohmann_json::nlohmann_json GTest::gtest_main platoon::warnings)
 target_compile_definitions(integration_tests PRIVATE
   PLATOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  PLATOON_BIN_DIR="$<TARGET_FILE_DIR:platoon>")
+  PLATOON_BIN_DIR="$<TARGET_FILE_DIR:platoon>"
+  PLATOON_FAULT_TABLE_DIR="${PLATOON_FAULT_TABLE_DIR}")
 add_dependencies(integration_tests platoon channel-emulator vehicle-agent)
 # Tests on the realtime clock run alone: a lockstep run beside them takes
 # both cores and makes their agents miss 100 ms ticks.
 gtest_discover_tests(integration_tests TEST_PREFIX "integration." TEST_FILTER "-*Realtime*"
-                     PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60 TIMEOUT 600)
+                     PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60 TIMEOUT 600
+                     FIXTURES_SETUP fault_rows)
 gtest_discover_tests(integration_tests TEST_PREFIX "integration." TEST_FILTER "*Realtime*"
                      PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60 TIMEOUT 600
-                     RUN_SERIAL TRUE)
+                     RUN_SERIAL TRUE FIXTURES_SETUP fault_rows)
 
 
 # Faults survived by the real processes (label "faults").
@@ -22,10 +24,12 @@ target_link_libraries(fault_tests PRIVATE platoon::launcher platoon::core
                       nlohmann_json::nlohmann_json GTest::gtest_main platoon::warnings)
 target_compile_definitions(fault_tests PRIVATE
   PLATOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  PLATOON_BIN_DIR="$<TARGET_FILE_DIR:platoon>")
+  PLATOON_BIN_DIR="$<TARGET_FILE_DIR:platoon>"
+  PLATOON_FAULT_TABLE_DIR="${PLATOON_FAULT_TABLE_DIR}")
+target_link_libraries(fault_tests PRIVATE platoon::dds)
 add_dependencies(fault_tests platoon channel-emulator vehicle-agent)
 gtest_discover_tests(fault_tests TEST_PREFIX "faults." PROPERTIES LABELS "faults;integration"
-                     DISCOVERY_TIMEOUT 60 TIMEOUT 600 RUN_SERIAL TRUE)
+                     DISCOVERY_TIMEOUT 60 TIMEOUT 600 RUN_SERIAL TRUE FIXTURES_SETUP fault_rows)
 
 # `analyzer live` joining a platoon of real processes (label "integration").
 add_executable(analyzer_live_tests analyzer_live_test.cpp process_support.cpp)
@@ -37,3 +41,4 @@ target_compile_definitions(analyzer_live_tests PRIVATE
 add_dependencies(analyzer_live_tests platoon analyzer channel-emulator vehicle-agent)
 gtest_discover_tests(analyzer_live_tests TEST_PREFIX "integration."
                      PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60 TIMEOUT 300)
+

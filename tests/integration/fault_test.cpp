@@ -1,14 +1,27 @@
 // Faults a HIL bench must survive, with real processes (label "faults";
 // domains 130-139 are this file's).
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <functional>
+#include <iostream>
+#include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "../support/fault_table.hpp"
 #include "platoon/core/records.hpp"
+#include "platoon/core/scenario.hpp"
+#include "platoon/dds/convert.hpp"
+#include "platoon/dds/participant.hpp"
+#include "platoon/dds/wire.hpp"
 #include "platoon/launcher/child_process.hpp"
+#include "platoon/launcher/recorder.hpp"
 #include "process_support.hpp"
 
 namespace platoon::test {
@@ -26,7 +39,360 @@ std::optional<int> wait_exit(launcher::ChildProcess& p, std::chrono::seconds lim
 
 // Realtime: an agent that answers after the tick is a deadline miss on its
 // links (unmodeled, reason deadline_miss); nobody waits for it.
+std::filesystem::path data(const std::string& name) {
+  return kSourceDir / "tests" / "integration" / "data" / name;
+}
+
+// The processes of one run started by hand, as docker compose does, with
+// `platoon record` as the run's recorder (it writes summary.json).
+struct Platoon {
+  Platoon(const TempDir& dir, const std::string& scenario, const std::string& domain,
+          bool record = true)
+      : dir_(dir.path()), scenario_(scenario), domain_(domain) {
+    if (record) start_recorder();
+    start_emulator(false);
+    const unsigned n = core::load_scenario(scenario).vehicles;
+    for (unsigned i = 0; i < n; ++i) agents.emplace_back(start_agent(i, false));
+  }
+  void start_recorder() {
+    recorder.emplace(
+        "record",
+        std::vector<std::string>{(kBinDir / "platoon").string(), "record", scenario_, "--out",
+                                 out().string(), "--domain", domain_, "--timeout", "240"},
+        dir_ / "record.log");
+  }
+  void start_emulator(bool resume) {
+    std::vector<std::string> argv = {(kBinDir / "channel-emulator").string(),
+                                     "--scenario",
+                                     scenario_,
+                                     "--domain",
+                                     domain_,
+                                     "--expect-recorders",
+                                     "1"};
+    if (resume) argv.push_back("--resume");
+    emulator.emplace("emulator", argv, dir_ / (resume ? "emulator-resumed.log" : "emulator.log"));
+  }
+  launcher::ChildProcess start_agent(unsigned i, bool rejoin) {
+    std::vector<std::string> argv = {(kBinDir / "vehicle-agent").string(),
+                                     "--scenario",
+                                     scenario_,
+                                     "--id",
+                                     std::to_string(i),
+                                     "--domain",
+                                     domain_,
+                                     "--expect-recorders",
+                                     "1"};
+    if (rejoin) argv.push_back("--rejoin");
+    return launcher::ChildProcess(
+        "agent", argv,
+        dir_ / ("agent-" + std::to_string(i) + (rejoin ? "-rejoined" : "") + ".log"));
+  }
+  std::filesystem::path out() const { return dir_ / "out"; }
+  std::filesystem::path log(const std::string& name) const { return dir_ / (name + ".log"); }
+  nlohmann::json summary() const {
+    return nlohmann::json::parse(read_file(out() / "summary.json"));
+  }
+
+  std::filesystem::path dir_;
+  std::string scenario_, domain_;
+  std::optional<launcher::ChildProcess> recorder, emulator;
+  std::vector<launcher::ChildProcess> agents;
+};
+
+bool exited_ok(const std::optional<int>& status) {
+  return status && WIFEXITED(*status) && WEXITSTATUS(*status) == 0;
+}
+
+std::uint64_t count(const nlohmann::json& summary, const char* key) {
+  return summary[key].get<std::uint64_t>();
+}
+
+// Every BSM at every receiver: delivered, erased, unmodeled or absent.
+void expect_exact_accounting(const nlohmann::json& s, std::size_t link_rows) {
+  EXPECT_EQ(count(s, "tx"), count(s, "delivered") + count(s, "erased") +
+                                count(s, "unmodeled_loss") + count(s, "absent"));
+  EXPECT_EQ(count(s, "tx"), link_rows);
+}
+
+void expect_finite(const std::vector<core::StateRow>& states) {
+  for (const core::StateRow& r : states) {
+    ASSERT_TRUE(std::isfinite(r.x_m) && std::isfinite(r.v_mps) && std::isfinite(r.a_mps2) &&
+                std::isfinite(r.u_mps2))
+        << "vehicle " << r.vehicle << " step " << r.step;
+  }
+}
+
+// Largest |x_{i-1} - x_i - r| of followers other than `except` over the
+// steps where both are recorded, and the same at the last step.
+struct Spacing {
+  double max_m = 0.0, last_m = 0.0;
+};
+Spacing spacing_errors(const std::vector<core::StateRow>& states, double gap_m, unsigned except) {
+  std::map<std::uint32_t, std::map<unsigned, double>> x;
+  for (const core::StateRow& r : states) x[r.step][r.vehicle] = r.x_m;
+  Spacing s;
+  for (const auto& [step, at] : x) {
+    double worst = 0.0;
+    for (const auto& [i, xi] : at) {
+      if (i == 0 || i == except || !at.contains(i - 1)) continue;
+      worst = std::max(worst, std::abs(at.at(i - 1) - xi - gap_m));
+    }
+    s.max_m = std::max(s.max_m, worst);
+    s.last_m = worst;
+  }
+  return s;
+}
+
+// Lockstep: an agent killed mid-run is declared absent after 1000 ms of
+// silence; the others go on without it, and a restarted agent (--rejoin)
+// continues from the world's state of its vehicle.
+TEST(Faults, KilledAgentIsAbsentAfterOneSecondOthersContinueAndItRejoins) {
+  FaultRow fault_row("agent killed (SIGKILL) mid-run, restarted with --rejoin",
+                     "lockstep, 5 vehicles: kill vehicle-agent 2, restart it 0.5 s later",
+                     "absent after 1000 ms, the others continue stable, it rejoins and its rows "
+                     "resume; no NaN, tx = delivered + erased + unmodeled + absent, unmodeled 0",
+                     "survived");
+  TempDir dir("kill-rejoin");
+  const std::string scenario = data("long-lockstep.textproto").string();
+  Platoon p(dir, scenario, "131");
+  std::this_thread::sleep_for(3s);  // discovery and well into the run
+  ASSERT_FALSE(p.emulator->poll()) << "the run ended before the kill";
+  ASSERT_EQ(kill(p.agents[2].pid(), SIGKILL), 0);
+  ASSERT_TRUE(wait_exit(p.agents[2], 5s));
+  std::this_thread::sleep_for(500ms);
+  launcher::ChildProcess rejoined = p.start_agent(2, true);
+
+  ASSERT_TRUE(exited_ok(wait_exit(*p.recorder, 240s))) << read_file(p.log("record"));
+  EXPECT_TRUE(exited_ok(wait_exit(*p.emulator, 10s))) << read_file(p.log("emulator"));
+  EXPECT_TRUE(exited_ok(wait_exit(rejoined, 10s))) << read_file(p.log("agent-2-rejoined"));
+  for (unsigned i : {0u, 1u, 3u, 4u}) {
+    EXPECT_TRUE(exited_ok(wait_exit(p.agents[i], 10s))) << "agent " << i;
+  }
+  const std::string emulator_log = read_file(p.log("emulator"));
+  EXPECT_NE(emulator_log.find("vehicle 2 absent: no Bsm for 1000 ms"), std::string::npos)
+      << emulator_log;
+  EXPECT_NE(emulator_log.find("vehicle 2 rejoins"), std::string::npos) << emulator_log;
+  EXPECT_NE(read_file(p.log("agent-2-rejoined")).find("rejoined at step"), std::string::npos);
+
+  const nlohmann::json s = p.summary();
+  const auto links = core::read_links_csv(p.out() / "links.csv");
+  expect_exact_accounting(s, links.size());
+  EXPECT_EQ(count(s, "unmodeled_loss"), 0u) << "lockstep: nothing unmodeled";
+  EXPECT_GT(count(s, "absent"), 0u);
+  std::uint64_t absent_rows = 0;
+  for (const core::LinkRow& r : links) {
+    if (r.outcome != core::LinkOutcome::Absent) continue;
+    ++absent_rows;
+    EXPECT_EQ(r.sender, 2u);
+    EXPECT_EQ(r.reason, core::LossReason::SenderAbsent);
+  }
+  EXPECT_EQ(absent_rows, count(s, "absent"));
+
+  const auto states = core::read_states_csv(p.out() / "states.csv");
+  expect_finite(states);
+  // Vehicle 2's rows stop at the kill and resume at the rejoin, to the end.
+  std::vector<std::uint32_t> steps_of_2;
+  for (const core::StateRow& r : states) {
+    if (r.vehicle == 2) steps_of_2.push_back(r.step);
+  }
+  const core::Scenario sc = core::load_scenario(scenario);
+  ASSERT_FALSE(steps_of_2.empty());
+  EXPECT_EQ(steps_of_2.back(), sc.steps() - 1) << "the rejoined agent ran to the end";
+  std::size_t gaps = 0;
+  for (std::size_t i = 1; i < steps_of_2.size(); ++i)
+    gaps += steps_of_2[i] != steps_of_2[i - 1] + 1;
+  EXPECT_EQ(gaps, 1u) << "one absence";
+  // Every vehicle at every step, but vehicle 2 while absent and, if it died
+  // between its Bsm and its state, the step it died in.
+  const std::uint64_t accounted = states.size() + count(s, "absent_steps");
+  EXPECT_LE(accounted, sc.steps() * 5u);
+  EXPECT_GE(accounted + 1, sc.steps() * 5u);
+  const Spacing e = spacing_errors(states, sc.desired_gap_m, 2);
+  std::cout << "absent " << count(s, "absent") << " BSMs over " << count(s, "absent_steps")
+            << " steps; others' spacing error max " << e.max_m << " m, at the end " << e.last_m
+            << " m\n";
+  EXPECT_LT(e.max_m, 0.5 * sc.desired_gap_m) << "the others' spacing errors stay bounded";
+  EXPECT_LT(e.last_m, 0.5) << "and settle";
+}
+
+// Realtime: while the channel emulator is gone the agents keep driving on
+// their own clock (radar dead-reckoned, BSMs ageing out: radar-only control);
+// an emulator restarted with --resume picks them up where they are.
+TEST(Faults, RealtimeEmulatorKilledAgentsDriveOnTheirOwnClockAndResume) {
+  FaultRow fault_row("channel emulator killed (SIGKILL) mid-run, restarted with --resume",
+                     "realtime, 5 vehicles, 10 s: kill the emulator at ~3 s, restart it 1.5 s "
+                     "later",
+                     "agents step on their own clock with dead-reckoned radar (recorded as "
+                     "own-clock steps), no crash, no NaN, a state for every vehicle and step; "
+                     "the emulator resumes and the run finishes",
+                     "survived");
+  TempDir dir("emulator-own-clock");
+  const std::uint32_t domain = 132;
+  const std::string scenario = data("realtime-restart.textproto").string();
+  const core::Scenario sc = core::load_scenario(scenario);
+  launcher::Recorder recorder(domain, dds::loopback_config_xml());
+  recorder.validate_for(sc);
+  Platoon p(dir, scenario, std::to_string(domain), false);
+  const auto poll_until = [&](const std::function<bool()>& done, std::chrono::milliseconds limit) {
+    const auto deadline = SteadyClock::now() + limit;
+    while (!done() && SteadyClock::now() < deadline) recorder.poll(20ms);
+    return done();
+  };
+  ASSERT_TRUE(poll_until([&] { return recorder.states().size() >= 5u * 30; }, 60s));
+  ASSERT_EQ(kill(p.emulator->pid(), SIGKILL), 0);
+  ASSERT_TRUE(wait_exit(*p.emulator, 5s));
+  const std::size_t at_kill = recorder.states().size();
+  poll_until([] { return false; }, 1s);
+  EXPECT_GT(recorder.states().size(), at_kill + 5u * 3) << "the agents go on without it";
+  poll_until([] { return false; }, 500ms);
+  p.start_emulator(true);
+  ASSERT_TRUE(poll_until(
+      [&] {
+        return std::all_of(p.agents.begin(), p.agents.end(),
+                           [](launcher::ChildProcess& a) { return a.poll().has_value(); });
+      },
+      60s));
+  for (unsigned i = 0; i < 5; ++i) {
+    EXPECT_TRUE(exited_ok(p.agents[i].poll())) << read_file(p.log("agent-" + std::to_string(i)));
+    const std::string log = read_file(p.log("agent-" + std::to_string(i)));
+    EXPECT_NE(log.find("on the own clock, radar dead-reckoned"), std::string::npos) << log;
+    EXPECT_NE(log.find("RxFrames again"), std::string::npos) << log;
+  }
+  EXPECT_TRUE(exited_ok(wait_exit(*p.emulator, 10s))) << read_file(p.log("emulator-resumed"));
+  poll_until([] { return false; }, 500ms);
+
+  const auto& states = recorder.states();
+  expect_finite(states);
+  EXPECT_EQ(states.size(), sc.steps() * 5u) << "every vehicle at every step, emulator or not";
+  EXPECT_GE(recorder.own_clock_steps(), 5u * 10) << "about 1.5 s on the own clock";
+  EXPECT_EQ(recorder.rejected().total(), 0u);
+  const Spacing e = spacing_errors(states, sc.desired_gap_m, 99);
+  std::cout << "own-clock steps " << recorder.own_clock_steps() << "; spacing error max " << e.max_m
+            << " m, at the end " << e.last_m << " m\n";
+  EXPECT_LT(e.max_m, 0.5 * sc.desired_gap_m) << "no collision course";
+}
+
+// A rogue participant on the run's domain writes malformed, unknown,
+// replayed and far-future samples on every topic the processes read. Each is
+// dropped and counted; the run is byte-identical to the clean reference.
+// (A well-formed forgery passes these checks: that is DDS Security's part.)
+TEST(Faults, RogueParticipantSamplesAreDroppedCountedAndNeverApplied) {
+  FaultRow fault_row("rogue DDS participant on the run's domain",
+                     "lockstep: Bsm, RxFrame, VehicleState, LinkEventBatch with NaN, unknown "
+                     "ids, replayed and far-future sequence numbers, wrong link sets (15 samples)",
+                     "every one dropped and counted by the emulator, the agent, the recorder; "
+                     "states.csv and links.csv byte-identical to the clean reference",
+                     "refused, nothing applied");
+  TempDir dir("rogue");
+  const std::uint32_t domain = 133;
+  const std::string scenario = data("long-lockstep.textproto").string();
+  const core::Scenario sc = core::load_scenario(scenario);
+  dds::Participant rogue(domain, dds::loopback_config_xml());
+  dds::Topic<platoon_wire_Bsm> bsm_topic(rogue, dds::topic::kBsm);
+  dds::Writer<platoon_wire_Bsm> bsm(rogue, bsm_topic, dds::Qos::lossless());
+  dds::Topic<platoon_wire_RxFrame> rx_topic(rogue, dds::topic::rx_frame_for(3));
+  dds::Writer<platoon_wire_RxFrame> rx(rogue, rx_topic, dds::Qos::lossless());
+  dds::Topic<platoon_wire_VehicleState> state_topic(rogue, dds::topic::kVehicleState);
+  dds::Writer<platoon_wire_VehicleState> state(rogue, state_topic, dds::Qos::lossless());
+  dds::Topic<platoon_wire_LinkEventBatch> link_topic(rogue, dds::topic::kLinkEvents);
+  dds::Writer<platoon_wire_LinkEventBatch> link(rogue, link_topic, dds::Qos::lossless());
+  dds::Topic<platoon_wire_RunStatus> status_topic(rogue, dds::topic::kRunStatus);
+  dds::Reader<platoon_wire_RunStatus> status(rogue, status_topic, dds::Qos::latest_state());
+
+  Platoon p(dir, scenario, std::to_string(domain));
+  // Into the run (the emulator reports its step every 10 steps).
+  std::uint32_t at_step = 0;
+  for (int i = 0; i < 600 && at_step < 200; ++i) {
+    status.take_each([&](const platoon_wire_RunStatus& st) { at_step = st.step; });
+    std::this_thread::sleep_for(50ms);
+  }
+  ASSERT_GE(at_step, 200u) << read_file(p.log("emulator"));
+  ASSERT_GE(bsm.matched(), 1u);
+  ASSERT_GE(rx.matched(), 1u);
+  ASSERT_GE(state.matched(), 1u);
+  ASSERT_GE(link.matched(), 1u);
+  constexpr std::uint32_t kFar = 4'000'000'000u;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+
+  auto bsm_of = [&](unsigned sender, std::uint32_t seq, double x) {
+    platoon_wire_Bsm b = dds::to_wire(core::BsmInfo{sender, seq, x, 20.0, 0.0}, sc.step_s);
+    return b;
+  };
+  ASSERT_EQ(bsm.write(bsm_of(1, at_step + 1, nan)), 0);   // non-finite
+  ASSERT_EQ(bsm.write(bsm_of(77, at_step + 1, 0.0)), 0);  // unknown id
+  ASSERT_EQ(bsm.write(bsm_of(2, 0, 0.0)), 0);             // replayed
+  ASSERT_EQ(bsm.write(bsm_of(3, kFar, 0.0)), 0);          // out of window
+
+  std::vector<platoon_wire_DeliveredBsm> storage;
+  auto frame_of = [&](unsigned receiver, std::uint32_t step, double gap,
+                      std::vector<core::BsmInfo> delivered) {
+    core::RxContent c{step, core::RadarMeasurement{gap, 0.0}, std::move(delivered)};
+    return dds::to_wire(receiver, c, sc.step_s, storage);
+  };
+  ASSERT_EQ(rx.write(frame_of(3, at_step + 1, nan, {})), 0);   // non-finite
+  ASSERT_EQ(rx.write(frame_of(9, at_step + 1, 25.0, {})), 0);  // unknown receiver
+  ASSERT_EQ(rx.write(frame_of(3, at_step + 1, 25.0, {core::BsmInfo{42, at_step, 0, 0, 0}})),
+            0);                                         // unknown sender
+  ASSERT_EQ(rx.write(frame_of(3, 0, 25.0, {})), 0);     // replayed
+  ASSERT_EQ(rx.write(frame_of(3, kFar, 25.0, {})), 0);  // out of window
+
+  ASSERT_EQ(state.write(dds::to_wire(core::StateRow{at_step + 1, 66, 0, 0, 0, 0})), 0);
+  ASSERT_EQ(state.write(dds::to_wire(core::StateRow{0, 1, 0, 0, 0, 0})), 0);  // replayed
+  ASSERT_EQ(state.write(dds::to_wire(core::StateRow{kFar, 1, nan, 0, 0, 0})), 0);
+
+  std::vector<core::LinkRow> rows;
+  for (const core::LinkId& l : sc.links()) {
+    rows.push_back(core::LinkRow{kFar, l.sender, l.receiver, kFar, core::LinkOutcome::Delivered,
+                                 core::LossReason::None, 0, nan});
+  }
+  std::vector<platoon_wire_LinkEvent> events;
+  for (const core::LinkRow& r : rows) events.push_back(dds::to_wire(r));
+  platoon_wire_LinkEventBatch batch{};
+  batch.step = kFar;
+  batch.events._buffer = events.data();
+  batch.events._length = batch.events._maximum = static_cast<uint32_t>(events.size());
+  ASSERT_EQ(link.write(batch), 0);  // non-finite distance
+  batch.events._length = 1;
+  ASSERT_EQ(link.write(batch), 0);  // not the run's link set
+  batch.step = 0;
+  batch.events._length = batch.events._maximum;
+  ASSERT_EQ(link.write(batch), 0);  // replayed step
+  for (dds_return_t rc : {bsm.wait_for_acks(DDS_SECS(10)), rx.wait_for_acks(DDS_SECS(10)),
+                          state.wait_for_acks(DDS_SECS(10)), link.wait_for_acks(DDS_SECS(10))}) {
+    EXPECT_EQ(rc, 0);
+  }
+
+  ASSERT_TRUE(exited_ok(wait_exit(*p.recorder, 240s))) << read_file(p.log("record"));
+  EXPECT_TRUE(exited_ok(wait_exit(*p.emulator, 10s))) << read_file(p.log("emulator"));
+  for (auto& agent : p.agents) EXPECT_TRUE(exited_ok(wait_exit(agent, 10s)));
+  const CommandResult ref = run_command({(kBinDir / "platoon").string(), "simulate", scenario,
+                                         "--out", (dir.path() / "ref").string()},
+                                        120s, dir.path() / "ref.log");
+  ASSERT_EQ(ref.exit_code, 0) << ref.output;
+  for (const char* file : {"states.csv", "links.csv"}) {
+    EXPECT_TRUE(read_file(p.out() / file) == read_file(dir.path() / "ref" / file))
+        << file << " differs from the clean reference";
+  }
+  const nlohmann::json r = p.summary()["rejected_samples"];
+  const nlohmann::json expected = nlohmann::json::parse(R"({
+    "emulator": {"non_finite": 1, "unknown_id": 1, "replayed": 1, "out_of_window": 1, "malformed": 0},
+    "agents":   {"non_finite": 1, "unknown_id": 2, "replayed": 1, "out_of_window": 1, "malformed": 0},
+    "recorder": {"non_finite": 2, "unknown_id": 1, "replayed": 2, "out_of_window": 0, "malformed": 1}
+  })");
+  EXPECT_EQ(r, expected) << r.dump(2);
+  EXPECT_NE(read_file(p.log("emulator"))
+                .find("rejected Bsms: non-finite 1 unknown id 1 replayed 1 out of window 1"),
+            std::string::npos);
+  EXPECT_NE(read_file(p.log("agent-3"))
+                .find("rejected frames: non-finite 1 unknown id 2 replayed 1 out of window 1"),
+            std::string::npos);
+}
+
 TEST(Faults, SlowAgentInRealtimeIsCountedAsDeadlineMissAndNobodyWaits) {
+  FaultRow fault_row("slow agent (150 ms late every step)", "realtime, 5 vehicles, 3 s",
+                     "its late BSMs are unmodeled deadline misses; the emulator keeps its 100 ms "
+                     "ticks, nobody waits",
+                     "survived");
   TempDir dir("slow");
   const std::string domain = "130";
   const std::string scenario =
@@ -37,16 +403,21 @@ TEST(Faults, SlowAgentInRealtimeIsCountedAsDeadlineMissAndNobodyWaits) {
        "--domain", domain, "--timeout", "60"},
       dir.path() / "record.log");
   const auto start = SteadyClock::now();
-  launcher::ChildProcess emulator(
-      "emulator",
-      {(kBinDir / "channel-emulator").string(), "--scenario", scenario, "--domain", domain,
-       "--expect-recorders", "1"},
-      dir.path() / "emulator.log");
+  launcher::ChildProcess emulator("emulator",
+                                  {(kBinDir / "channel-emulator").string(), "--scenario", scenario,
+                                   "--domain", domain, "--expect-recorders", "1"},
+                                  dir.path() / "emulator.log");
   std::vector<launcher::ChildProcess> agents;
   for (int i = 0; i < 5; ++i) {
-    std::vector<std::string> argv = {(kBinDir / "vehicle-agent").string(), "--scenario", scenario,
-                                     "--id", std::to_string(i), "--domain", domain,
-                                     "--expect-recorders", "1"};
+    std::vector<std::string> argv = {(kBinDir / "vehicle-agent").string(),
+                                     "--scenario",
+                                     scenario,
+                                     "--id",
+                                     std::to_string(i),
+                                     "--domain",
+                                     domain,
+                                     "--expect-recorders",
+                                     "1"};
     if (i == 1) argv.insert(argv.end(), {"--extra-delay-ms", "150"});
     agents.emplace_back("agent", argv, dir.path() / ("agent-" + std::to_string(i) + ".log"));
   }
@@ -63,9 +434,10 @@ TEST(Faults, SlowAgentInRealtimeIsCountedAsDeadlineMissAndNobodyWaits) {
   const auto summary = nlohmann::json::parse(read_file(dir.path() / "out" / "summary.json"));
   const std::uint64_t unmodeled = summary["unmodeled_loss"];
   EXPECT_GT(unmodeled, 10u) << "most of vehicle 1's BSMs miss their tick";
-  EXPECT_EQ(summary["tx"].get<std::uint64_t>(),
-            summary["delivered"].get<std::uint64_t>() + summary["erased"].get<std::uint64_t>() +
-                unmodeled);
+  EXPECT_EQ(count(summary, "absent"), 0u) << "slow is not gone";
+  EXPECT_EQ(summary["tx"].get<std::uint64_t>(), summary["delivered"].get<std::uint64_t>() +
+                                                    summary["erased"].get<std::uint64_t>() +
+                                                    unmodeled);
   std::uint64_t seen = 0;
   for (const core::LinkRow& row : core::read_links_csv(dir.path() / "out" / "links.csv")) {
     if (row.outcome != core::LinkOutcome::Unmodeled) continue;

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "../support/chi_square.hpp"
+#include "../support/fault_table.hpp"
 #include "platoon/core/channel_world.hpp"
 #include "platoon/core/records.hpp"
 #include "platoon/core/scenario.hpp"
@@ -179,6 +180,10 @@ TEST(PlatoonRun, WorstCaseDegradesTheMetricsAgainstTheBestCase) {
 }
 
 TEST(PlatoonRun, KilledAgentFailsTheRunFastAndLeavesNoProcess) {
+  FaultRow fault_row(
+      "agent killed (SIGKILL) under `platoon run`", "lockstep run, kill vehicle-agent 2 after 1 s",
+      "the run fails within 5 s naming the agent and its signal; no child left behind, no summary",
+      "survived");
   TempDir dir("kill");
   const std::string domain = "111";
   launcher::ChildProcess launcher_process(
@@ -212,6 +217,9 @@ TEST(PlatoonRun, KilledAgentFailsTheRunFastAndLeavesNoProcess) {
 }
 
 TEST(PlatoonRun, MalformedScenarioIsRefusedNamingTheField) {
+  FaultRow fault_row("malformed scenario file", "controller.kp = nan",
+                     "exit 2, the error names the file and the field; no process started",
+                     "refused");
   TempDir dir("malformed");
   const CommandResult r = platoon_run(test_data("bad-kp"), dir.path() / "out", 112);
   EXPECT_EQ(r.exit_code, 2);

@@ -12,6 +12,7 @@
 #include <thread>
 #include <tuple>
 
+#include "../support/fault_table.hpp"
 #include "platoon/core/records.hpp"
 #include "platoon/dds/participant.hpp"
 #include "platoon/launcher/child_process.hpp"
@@ -68,6 +69,11 @@ void write_profile_variant(const std::filesystem::path& out, const std::string& 
 }
 
 TEST(ProfileInjection, RealtimeSwitchChangesOnlyTheTargetedLinkAndBadProfilesAreRefused) {
+  FaultRow fault_row("bad loss profiles injected at runtime",
+                     "non-stochastic TPM row, malformed text, unknown link, CC on an IPG link",
+                     "each refused with its reason (exit 1, malformed exit 2); the running profile "
+                     "stays, nothing unmodeled",
+                     "refused");
   TempDir dir("inject");
   const std::string domain = "120";
   const std::filesystem::path out = dir.path() / "out";
@@ -159,6 +165,11 @@ TEST(ProfileInjection, NoEmulatorAnsweringExitsTwo) {
 }
 
 TEST(ProfileInjection, RestartedEmulatorComesBackWithTheLastAcceptedProfile) {
+  FaultRow fault_row("channel emulator killed (SIGKILL) in lockstep, restarted with --resume",
+                     "inject a profile on link 1->4, kill the emulator, start a new one",
+                     "it resumes at the agents' step with the accepted profile; one decision per "
+                     "link and step, nothing unmodeled",
+                     "survived");
   TempDir dir("restart");
   const std::uint32_t domain = 122;
   const std::string d = std::to_string(domain);

@@ -1,6 +1,6 @@
 add_subdirectory(core)
 add_subdirectory(dds)
 add_subdirectory(analyzer)
-add_subdirectory(tools)
+add_subdirectory(profile-gen)
 add_subdirectory(launcher)
 add_subdirectory(can)

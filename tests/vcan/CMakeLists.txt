@@ -10,9 +10,23 @@ set(PLATOON_VCAN_BINS $<TARGET_FILE:can-gateway> $<TARGET_FILE:ecu-emulator>
     $<TARGET_FILE:vcan-probe> $<TARGET_FILE:channel-emulator> $<TARGET_FILE:vehicle-agent>)
 set(PLATOON_VCAN_WORK "${CMAKE_CURRENT_BINARY_DIR}/vm")
 
+# ROW (optional): fault, tried, outcome, verdict of the README's fault table
+# (four strings without semicolons: CMake lists).
 function(platoon_vcan_test name guest)
+  cmake_parse_arguments(T "" "" "ROW" ${ARGN})
+  set(row_prefix)
+  if(T_ROW)
+    list(GET T_ROW 0 fault)
+    list(GET T_ROW 1 tried)
+    list(GET T_ROW 2 outcome)
+    list(GET T_ROW 3 verdict)
+    set(row_prefix "${PROJECT_SOURCE_DIR}/scripts/fault-table.sh" row
+        --out "${PLATOON_FAULT_TABLE_DIR}/${name}.json" --fault "${fault}" --tried "${tried}"
+        --outcome "${outcome}" --verdict "${verdict}" --)
+  endif()
   add_test(NAME ${name}
-           COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/vcan_vm.sh"
+           COMMAND ${row_prefix}
+                   "${CMAKE_CURRENT_SOURCE_DIR}/vcan_vm.sh"
                    --work-dir "${PLATOON_VCAN_WORK}"
                    --guest "${CMAKE_CURRENT_SOURCE_DIR}/${guest}"
                    --data "${CMAKE_CURRENT_SOURCE_DIR}/hil-short.textproto"
@@ -22,8 +36,12 @@ function(platoon_vcan_test name guest)
   # RUN_SERIAL: the guest runs realtime on emulated CPUs; sharing the host
   # with other tests starves it (seen: 746 deadline misses, HIL gap lost).
   set_tests_properties(${name} PROPERTIES LABELS vcan TIMEOUT 600 RESOURCE_LOCK vcan_cache
-                       RUN_SERIAL TRUE)
+                       RUN_SERIAL TRUE FIXTURES_SETUP fault_rows)
 endfunction()
 
-platoon_vcan_test(vcan.gateway guest_gateway.sh)
+platoon_vcan_test(vcan.gateway guest_gateway.sh ROW
+  "CAN interface down and up under the gateway, gateway killed (SIGKILL)"
+  "vcan0 down for 0.5 s then up, commands stopping, the gateway SIGKILLed mid-stream (real SocketCAN in a VM)"
+  "the watchdog's safe command or silence on the bus, never a stale command repeated, forwarding resumes after up"
+  "survived")
 platoon_vcan_test(vcan.e2e guest_e2e.sh)

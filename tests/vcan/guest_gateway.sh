@@ -3,7 +3,8 @@
 # 1. a DDS command stream -> frames (ids, values, counter, CRC), then the
 #    watchdog, bad-CRC feedback frames rejected and counted, SIGTERM exit 143;
 # 2. out-of-envelope commands clamped / rejected;
-# 3. ip link set vcan0 down / up survived without a restart.
+# 3. ip link set vcan0 down / up survived without a restart;
+# 5. the gateway SIGKILLed mid-stream: silence on the bus, no stale repeat.
 set -u
 D=11
 fail() { echo "CHECK FAILED: $*"; for f in /tmp/*.log; do echo "--- $f"; tail -n 20 "$f"; done; exit 1; }
@@ -88,5 +89,21 @@ kill -TERM $GW; wait $GW; rc=$?
 kill $CD; wait $CD 2>/dev/null
 vcan-probe check-stream --log /tmp/fd.candump --vehicle 3 --count 50 --watchdog-ms 300 \
   --tolerance-ms 250 --fd || fail "check-stream --fd"
+echo "== 5. gateway killed"
+candump -L vcan0 > /tmp/killed.candump 2>/dev/null &
+CD=$!
+can-gateway -i vcan0 --vehicle 4 --domain $D --watchdog-ms 300 > /tmp/gw-killed.log 2>&1 &
+GW=$!
+vcan-probe publish --domain $D --vehicle 4 --count 250 --period-ms 10 --pattern ramp \
+  > /tmp/pub5.log 2>&1 &
+PUB=$!
+sleep 1.5
+kill -KILL $GW; wait $GW 2>/dev/null
+T=$(vcan-probe now)  # after the kill: any gateway frame later than this would be a ghost
+wait $PUB || fail "publish with a killed gateway"
+sleep 0.5
+kill $CD; wait $CD 2>/dev/null
+vcan-probe check-killed --log /tmp/killed.candump --vehicle 4 --killed-at "$T" \
+  || fail "check-killed"
 grep -h 'latency' /tmp/gw-stream.log | tail -1
 echo "all gateway checks passed"

@@ -35,7 +35,9 @@ void expect(bool ok, const std::string& what) {
 }
 
 // ---- publish -----------------------------------------------------------------
-double ramp(std::uint32_t k) { return 0.5 * std::sin(2.0 * M_PI * k / 40.0); }
+double ramp(std::uint32_t k) {
+  return 0.5 * std::sin(2.0 * M_PI * k / 40.0);
+}
 
 struct PublishStep {
   std::uint32_t seq;
@@ -48,9 +50,8 @@ struct PublishStep {
 std::vector<PublishStep> envelope_pattern() {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<PublishStep> p = {{0, 0.0, true},  {1, 50.0, true}, {2, nan, true},
-                                {3, -inf, true}, {4, -50.0, true}, {4, 0.0, true},
-                                {5, 0.0, false}};
+  std::vector<PublishStep> p = {{0, 0.0, true},   {1, 50.0, true}, {2, nan, true}, {3, -inf, true},
+                                {4, -50.0, true}, {4, 0.0, true},  {5, 0.0, false}};
   for (std::uint32_t k = 6; k < 30; ++k) p.push_back({k, 50.0, true});
   for (std::uint32_t k = 30; k < 60; ++k) p.push_back({k, -50.0, true});
   for (std::uint32_t k = 60; k < 80; ++k) p.push_back({k, 0.0, true});
@@ -79,8 +80,11 @@ int publish(unsigned domain, unsigned vehicle, std::uint32_t count, unsigned per
   }
   auto next = std::chrono::steady_clock::now();
   for (const PublishStep& s : steps) {
-    const platoon_wire_AccelCommand c{static_cast<std::uint16_t>(vehicle), s.seq, s.seq,
-                                      static_cast<long long>(s.seq) * period_ms * 1'000'000LL, s.accel,
+    const platoon_wire_AccelCommand c{static_cast<std::uint16_t>(vehicle),
+                                      s.seq,
+                                      s.seq,
+                                      static_cast<long long>(s.seq) * period_ms * 1'000'000LL,
+                                      s.accel,
                                       s.valid};
     if (writer.write(c) < 0) return 1;
     next += std::chrono::milliseconds(period_ms);
@@ -134,12 +138,16 @@ Split split(const std::vector<Logged>& log, unsigned vehicle) {
   for (const Logged& l : log) {
     if (l.frame.id == can::frame_id(can::MessageKind::Command, vehicle)) {
       const auto d = can::decode_command(l.frame);
-      if (d) s.commands.emplace_back(l.t, *d.value);
-      else ++s.bad_crc;
+      if (d)
+        s.commands.emplace_back(l.t, *d.value);
+      else
+        ++s.bad_crc;
     } else if (l.frame.id == can::frame_id(can::MessageKind::Status, vehicle)) {
       const auto d = can::decode_status(l.frame);
-      if (d) s.status.emplace_back(l.t, *d.value);
-      else ++s.bad_crc;
+      if (d)
+        s.status.emplace_back(l.t, *d.value);
+      else
+        ++s.bad_crc;
     }
   }
   return s;
@@ -163,14 +171,15 @@ int check_stream(const std::string& log_file, unsigned vehicle, std::uint32_t co
     fd_frames += l.frame.fd ? 1 : 0;
   }
   expect(expect_fd ? fd_frames == ours && ours > 0 : fd_frames == 0,
-         std::string(expect_fd ? "CAN FD" : "classic CAN") + " frames: " +
-             std::to_string(fd_frames) + " FD of " + std::to_string(ours));
+         std::string(expect_fd ? "CAN FD" : "classic CAN") +
+             " frames: " + std::to_string(fd_frames) + " FD of " + std::to_string(ours));
   const Split s = split(log, vehicle);
-  expect(s.bad_crc == 0, "every gateway frame has a good CRC (bad: " + std::to_string(s.bad_crc) + ")");
+  expect(s.bad_crc == 0,
+         "every gateway frame has a good CRC (bad: " + std::to_string(s.bad_crc) + ")");
   std::vector<std::pair<double, can::CommandFrame>> normal, safe;
   for (const auto& c : s.commands) (c.second.safe_stop ? safe : normal).push_back(c);
-  expect(normal.size() == count, "command frames: " + std::to_string(normal.size()) + " of " +
-                                     std::to_string(count));
+  expect(normal.size() == count,
+         "command frames: " + std::to_string(normal.size()) + " of " + std::to_string(count));
   unsigned wrong = 0;
   for (std::size_t i = 0; i < normal.size(); ++i) {
     const auto& c = normal[i].second;
@@ -178,7 +187,8 @@ int check_stream(const std::string& log_file, unsigned vehicle, std::uint32_t co
         !c.valid)
       ++wrong;
   }
-  expect(wrong == 0, "ids, steps and values match the DDS stream (wrong: " + std::to_string(wrong) + ")");
+  expect(wrong == 0,
+         "ids, steps and values match the DDS stream (wrong: " + std::to_string(wrong) + ")");
   expect(counter_breaks(s.commands) == 0,
          "command counter +1 mod 16 over " + std::to_string(s.commands.size()) + " frames");
   expect(counter_breaks(s.status) == 0,
@@ -224,18 +234,23 @@ int check_envelope(const std::string& log_file, unsigned vehicle, double min_a, 
     }
   }
   expect(std::fabs(hi - max_a) < 1e-6, "+50 m/s2 commands clamped to the limit: highest " +
-                                           std::to_string(hi) + " (limit " + std::to_string(max_a) + ")");
+                                           std::to_string(hi) + " (limit " + std::to_string(max_a) +
+                                           ")");
   expect(std::fabs(lo - min_a) < 1e-6, "-50 m/s2 commands clamped to the limit: lowest " +
-                                           std::to_string(lo) + " (limit " + std::to_string(min_a) + ")");
-  expect(worst_jerk <= jerk, "worst jerk " + std::to_string(worst_jerk) + " m/s3 (limit " +
-                                 std::to_string(jerk) + ")");
+                                           std::to_string(lo) + " (limit " + std::to_string(min_a) +
+                                           ")");
+  expect(worst_jerk <= jerk,
+         "worst jerk " + std::to_string(worst_jerk) + " m/s3 (limit " + std::to_string(jerk) + ")");
   unsigned steps_seen = 0;
-  for (const auto& c : normal) steps_seen |= (c.second.step == 2 || c.second.step == 3 || c.second.step == 5) ? 1u : 0u;
+  for (const auto& c : normal)
+    steps_seen |= (c.second.step == 2 || c.second.step == 3 || c.second.step == 5) ? 1u : 0u;
   expect(steps_seen == 0, "no frame for the NaN, -inf and invalid commands");
   if (!s.status.empty()) {
     const auto& st = s.status.back().second;
-    expect(st.cmd_rejected == 4, "GW_STATUS CmdRejected = " + std::to_string(st.cmd_rejected) + " (4)");
-    expect(st.cmd_clamped >= 2, "GW_STATUS CmdClamped = " + std::to_string(st.cmd_clamped) + " (>= 2)");
+    expect(st.cmd_rejected == 4,
+           "GW_STATUS CmdRejected = " + std::to_string(st.cmd_rejected) + " (4)");
+    expect(st.cmd_clamped >= 2,
+           "GW_STATUS CmdClamped = " + std::to_string(st.cmd_clamped) + " (>= 2)");
   } else {
     expect(false, "status frames present");
   }
@@ -272,6 +287,39 @@ int check_downup(const std::string& log_file, unsigned vehicle, std::uint32_t co
                                  " commands (>= " + std::to_string(min_gap) + ")");
   expect(!steps.empty() && steps.back() == count - 1,
          "frames resumed after the interface came back, up to the last step");
+  return g_failures == 0 ? 0 : 1;
+}
+
+int check_killed(const std::string& log_file, unsigned vehicle, double killed_at) {
+  // The gateway was SIGKILLed (and reaped) before `killed_at` (wall clock)
+  // while commands kept coming: up to then every command frame is a new step
+  // with the next rolling counter (never a stale command repeated); after it,
+  // silence from the gateway (commands and status), whatever still arrives
+  // over DDS.
+  const Split s = split(read_candump(log_file), vehicle);
+  expect(s.bad_crc == 0, "every gateway frame has a good CRC");
+  constexpr double kTolerance = 0.05;  // candump's timestamp vs the kill
+  std::size_t before = 0, after = 0, counter_breaks = 0, repeats = 0;
+  for (std::size_t i = 0; i < s.commands.size(); ++i) {
+    const auto& [t, c] = s.commands[i];
+    if (t > killed_at + kTolerance) {
+      ++after;
+      continue;
+    }
+    ++before;
+    if (i == 0) continue;
+    const can::CommandFrame& prev = s.commands[i - 1].second;
+    if (c.counter != ((prev.counter + 1) & 0x0F)) ++counter_breaks;
+    if (!c.safe_stop && !prev.safe_stop && c.step == prev.step) ++repeats;
+  }
+  expect(counter_breaks == 0, "every frame has the next rolling counter");
+  expect(repeats == 0, "no command repeated");
+  for (const auto& [t, st] : s.status) {
+    if (t > killed_at + kTolerance) ++after;
+  }
+  std::printf("%zu command frames before the kill, %zu gateway frames after it\n", before, after);
+  expect(before >= 10, "the gateway forwarded commands before the kill");
+  expect(after == 0, "silence after the kill");
   return g_failures == 0 ? 0 : 1;
 }
 
@@ -314,8 +362,8 @@ int check_run(unsigned domain, const std::string& scenario_file, unsigned hil, d
     });
     std::this_thread::sleep_for(20ms);
   }
-  expect(complete(), "the run completed: states of step " + std::to_string(steps - 1) +
-                         " from every vehicle");
+  expect(complete(),
+         "the run completed: states of step " + std::to_string(steps - 1) + " from every vehicle");
   std::uint32_t full_steps = 0, quantized = 0;
   double worst = 0, final_error = 0;
   for (const auto& [k, row] : by_step) {
@@ -334,16 +382,19 @@ int check_run(unsigned domain, const std::string& scenario_file, unsigned hil, d
   for (const auto& r : reference.states) ref_x[r.step][r.vehicle] = r.x_m;
   double ref_worst = 0;
   for (const auto& [k, row] : ref_x)
-    ref_worst = std::max(ref_worst, std::fabs(row.at(hil - 1) - row.at(hil) - scenario.desired_gap_m));
-  std::printf("HIL vehicle %u: %u full steps, worst gap error %.3f m (model plant in-process: "
-              "%.3f m), final %.3f m; %llu feedback samples (%llu with a counter gap); %u of %u "
-              "speeds on the 0.01 m/s CAN grid\n",
-              hil, full_steps, worst, ref_worst, final_error,
-              static_cast<unsigned long long>(feedback_samples),
-              static_cast<unsigned long long>(feedback_counter_bad), quantized, full_steps);
+    ref_worst =
+        std::max(ref_worst, std::fabs(row.at(hil - 1) - row.at(hil) - scenario.desired_gap_m));
+  std::printf(
+      "HIL vehicle %u: %u full steps, worst gap error %.3f m (model plant in-process: "
+      "%.3f m), final %.3f m; %llu feedback samples (%llu with a counter gap); %u of %u "
+      "speeds on the 0.01 m/s CAN grid\n",
+      hil, full_steps, worst, ref_worst, final_error,
+      static_cast<unsigned long long>(feedback_samples),
+      static_cast<unsigned long long>(feedback_counter_bad), quantized, full_steps);
   expect(full_steps == steps, "every step has every vehicle's state");
   expect(full_steps > 0 && worst <= max_error, "the HIL vehicle keeps its gap: worst error " +
-                                 std::to_string(worst) + " m <= " + std::to_string(max_error) + " m");
+                                                   std::to_string(worst) +
+                                                   " m <= " + std::to_string(max_error) + " m");
   expect(feedback_samples >= steps, "VehicleFeedback flowed: " + std::to_string(feedback_samples) +
                                         " samples for " + std::to_string(steps) + " steps");
   expect(quantized >= full_steps * 9 / 10 && full_steps > 0,
@@ -360,8 +411,8 @@ int main(int argc, char** argv) {
   unsigned domain = 0, vehicle = 2, period_ms = 10, timeout_s = 120;
   std::uint32_t count = 200;
   std::string pattern = "ramp", log_file, scenario;
-  double watchdog_ms = 300, tolerance_ms = 150, safe_accel = -1.0, min_a = -6, max_a = 3,
-         jerk = 20, max_error = 2.0, speed = 20, accel = 0;
+  double watchdog_ms = 300, tolerance_ms = 150, safe_accel = -1.0, min_a = -6, max_a = 3, jerk = 20,
+         max_error = 2.0, speed = 20, accel = 0;
   int fb_rejected = -1;
   unsigned counter = 0;
   bool bad_crc = false;
@@ -399,6 +450,15 @@ int main(int argc, char** argv) {
   std::uint32_t min_gap = 20;
   downup->add_option("--min-gap", min_gap, "commands dropped while down, at least");
 
+  auto* killed = cli.add_subcommand("check-killed", "candump log around a SIGKILLed gateway");
+  killed->add_option("--log", log_file)->required();
+  killed->add_option("--vehicle", vehicle);
+  double killed_at = 0;
+  killed
+      ->add_option("--killed-at", killed_at,
+                   "wall clock just after the kill was reaped (vcan-probe now)")
+      ->required();
+
   auto* frame = cli.add_subcommand("feedback-frame", "print an ECU_FB frame for cansend");
   frame->add_option("--vehicle", vehicle);
   frame->add_option("--counter", counter);
@@ -431,9 +491,10 @@ int main(int argc, char** argv) {
                           fb_rejected, expect_fd);
     if (*env) return check_envelope(log_file, vehicle, min_a, max_a, jerk, period_ms * 1e-3);
     if (*downup) return check_downup(log_file, vehicle, count, min_gap);
+    if (*killed) return check_killed(log_file, vehicle, killed_at);
     if (*frame) {
-      can::Frame f = can::encode(vehicle, can::FeedbackFrame{speed, accel, true, 0,
-                                                             static_cast<std::uint8_t>(counter)});
+      can::Frame f = can::encode(
+          vehicle, can::FeedbackFrame{speed, accel, true, 0, static_cast<std::uint8_t>(counter)});
       if (bad_crc) f.data[7] = static_cast<std::uint8_t>(f.data[7] ^ 0xFFu);
       std::printf("%s\n", cansend_text(f).c_str());
       return 0;

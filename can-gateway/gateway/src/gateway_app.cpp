@@ -10,6 +10,7 @@
 #include <cerrno>
 #include <cstring>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 #include <system_error>
 
@@ -47,9 +48,19 @@ struct Received {
   can::Command command;
   unsigned vehicle;
   std::int64_t received_ns;  // wall clock in the DDS listener
+  bool authorized;           // written by the vehicle's own agent (always, without security)
+  dds_guid_t publisher;      // its participant (secure mode only)
 };
 
-std::int64_t wall_ns() { return dds_time(); }
+std::string to_hex(const dds_guid_t& guid) {
+  std::string out;
+  for (std::size_t i = 0; i < sizeof guid.v; ++i) out += fmt::format("{:02x}", guid.v[i]);
+  return out;
+}
+
+std::int64_t wall_ns() {
+  return dds_time();
+}
 
 LatencyStats summarize(std::vector<double>& us) {
   LatencyStats s;
@@ -57,7 +68,8 @@ LatencyStats summarize(std::vector<double>& us) {
   if (us.empty()) return s;
   std::sort(us.begin(), us.end());
   auto at = [&](double q) {
-    return us[std::min(us.size() - 1, static_cast<std::size_t>(q * static_cast<double>(us.size())))];
+    return us[std::min(us.size() - 1,
+                       static_cast<std::size_t>(q * static_cast<double>(us.size())))];
   };
   s.p50_us = at(0.50);
   s.p99_us = at(0.99);
@@ -73,6 +85,11 @@ struct GatewayApp::Impl {
         core(GatewayCoreConfig{config.vehicles, config.envelope, config.fd, config.status_period,
                                config.max_counter_delta}),
         wake(check_errno(::eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC), "eventfd")) {
+    for (unsigned v : config.vehicles) {
+      if (!config.commanders.empty() && config.commanders.count(v) == 0)
+        throw std::invalid_argument(
+            fmt::format("secure mode: no identity may command vehicle {}", v));
+    }
     if (!config.bus_factory) {
       config.bus_factory = [iface = config.interface,
                             fd = config.fd](std::string& error) -> std::unique_ptr<can::CanBus> {
@@ -103,10 +120,11 @@ struct GatewayApp::Impl {
           if (!infos[i].valid_data) continue;
           const auto* c = static_cast<const platoon_wire_AccelCommand*>(samples[i]);
           if (!self->core_serves(c->vehicle)) continue;
-          self->queue.push_back(Received{
-              can::Command{c->seq, c->step, c->accel_mps2, c->valid, infos[i].source_timestamp,
-                           c->stamp_ns},
-              c->vehicle, now_ns});
+          const dds_guid_t publisher = self->publisher_of(reader, infos[i].publication_handle);
+          self->queue.push_back(Received{can::Command{c->seq, c->step, c->accel_mps2, c->valid,
+                                                      infos[i].source_timestamp, c->stamp_ns},
+                                         c->vehicle, now_ns,
+                                         self->commanded_by(c->vehicle, publisher), publisher});
           any = true;
         }
       }
@@ -119,6 +137,38 @@ struct GatewayApp::Impl {
       [[maybe_unused]] const ssize_t w = ::write(self->wake.get(), &one, sizeof one);
     }
   }
+  // Secure mode: the participant that wrote a sample, by its writer's handle
+  // (cached: one lookup per writer, not per sample). Zero when unknown, which
+  // matches no identity.
+  dds_guid_t publisher_of(dds_entity_t reader, dds_instance_handle_t publication) {
+    if (config.commanders.empty()) return dds_guid_t{};
+    auto known = publishers.find(publication);
+    if (known == publishers.end()) {
+      dds_guid_t participant{};
+      if (dds_builtintopic_endpoint_t* e = dds_get_matched_publication_data(reader, publication)) {
+        participant = e->participant_key;
+        dds_builtintopic_free_endpoint(e);
+      }
+      known = publishers.emplace(publication, participant).first;
+    }
+    return known->second;
+  }
+  bool commanded_by(unsigned vehicle, const dds_guid_t& participant) const {
+    if (config.commanders.empty()) return true;
+    auto it = config.commanders.find(vehicle);
+    return it != config.commanders.end() && dds::has_identity(participant, it->second);
+  }
+  void refuse(const Received& item) {
+    core.on_unauthorized(item.vehicle);
+    // An attacker may flood: the first refusal per vehicle is a warning, the
+    // count is in every counters line.
+    if (refused_logged.insert(item.vehicle).second) {
+      spdlog::warn(
+          "can-gateway: refused an AccelCommand for vehicle {} from participant {}: not "
+          "the identity agent-{} (further refusals counted as identity=N)",
+          item.vehicle, to_hex(item.publisher), item.vehicle);
+    }
+  }
   bool core_serves(unsigned vehicle) const {
     return std::find(config.vehicles.begin(), config.vehicles.end(), vehicle) !=
            config.vehicles.end();
@@ -129,7 +179,8 @@ struct GatewayApp::Impl {
     bus = config.bus_factory(error);
     if (!bus) {
       if (at_start) throw std::runtime_error(error);
-      if (!reopen_logged) spdlog::warn("{}; retrying every {} ms", error, config.reopen_interval.count());
+      if (!reopen_logged)
+        spdlog::warn("{}; retrying every {} ms", error, config.reopen_interval.count());
       reopen_logged = true;
       return;
     }
@@ -182,18 +233,22 @@ struct GatewayApp::Impl {
       case can::IoStatus::WouldBlock:
       case can::IoStatus::NoBuffers:
         // The tx queue is full: a control loop wants the next command, not this one late.
-        if (!nobufs_logged) spdlog::warn("{}: tx queue full ({}); frame dropped",
-                                         config.interface, can::to_string(s));
+        if (!nobufs_logged)
+          spdlog::warn("{}: tx queue full ({}); frame dropped", config.interface,
+                       can::to_string(s));
         nobufs_logged = true;
         break;
-      case can::IoStatus::NetDown: note_down(s); break;
+      case can::IoStatus::NetDown:
+        note_down(s);
+        break;
       case can::IoStatus::NoDevice:
         if (bus) {
           spdlog::warn("{}: interface gone; closing the socket", config.interface);
           close_bus();
         }
         break;
-      case can::IoStatus::Interrupted: break;
+      case can::IoStatus::Interrupted:
+        break;
       case can::IoStatus::Error:
         spdlog::warn("{}: write: {}", config.interface, std::strerror(bus ? bus->last_errno() : 0));
         break;
@@ -207,9 +262,13 @@ struct GatewayApp::Impl {
       if (s == can::IoStatus::Ok) {
         note_up();
         if (auto fb = core.on_frame(frame, wall_ns())) {
-          const platoon_wire_VehicleFeedback sample{
-              static_cast<std::uint16_t>(fb->vehicle), fb->seq, fb->speed_mps, fb->accel_mps2,
-              fb->stamp_ns, fb->counter_ok, fb->ecu_ok};
+          const platoon_wire_VehicleFeedback sample{static_cast<std::uint16_t>(fb->vehicle),
+                                                    fb->seq,
+                                                    fb->speed_mps,
+                                                    fb->accel_mps2,
+                                                    fb->stamp_ns,
+                                                    fb->counter_ok,
+                                                    fb->ecu_ok};
           if (feedback_writer->write(sample) < 0) ++dds_write_errors;
         }
         continue;
@@ -233,11 +292,12 @@ struct GatewayApp::Impl {
   void log_stats(const char* when) {
     std::vector<double> copy = latencies_us, inside = gateway_us;
     const LatencyStats l = summarize(copy), g = summarize(inside);
-    spdlog::info("can-gateway {}: {}; latency DDS write->CAN write n={} p50={:.0f} us p99={:.0f} "
-                 "us max={:.0f} us (of which listener->write p50={:.0f} us p99={:.0f} us); dds "
-                 "write errors={}",
-                 when, core.counters().summary(), l.count, l.p50_us, l.p99_us, l.max_us, g.p50_us,
-                 g.p99_us, dds_write_errors);
+    spdlog::info(
+        "can-gateway {}: {}; latency DDS write->CAN write n={} p50={:.0f} us p99={:.0f} "
+        "us max={:.0f} us (of which listener->write p50={:.0f} us p99={:.0f} us); dds "
+        "write errors={}",
+        when, core.counters().summary(), l.count, l.p50_us, l.p99_us, l.max_us, g.p50_us, g.p99_us,
+        dds_write_errors);
   }
 
   int loop();
@@ -256,13 +316,15 @@ struct GatewayApp::Impl {
   std::vector<double> gateway_us;    // DDS listener -> write() returned
   std::uint64_t dds_write_errors = 0;
   wire::Writer<platoon_wire_VehicleFeedback>* feedback_writer = nullptr;
+  std::map<dds_instance_handle_t, dds_guid_t> publishers;  // listener thread only
+  std::set<unsigned> refused_logged;
 };
 
 int GatewayApp::Impl::loop() {
   wire::Participant participant(config.domain_id, config.dds_config_xml);
   wire::Topic<platoon_wire_AccelCommand> command_topic(participant, wire::topic::kAccelCommand);
   wire::Topic<platoon_wire_VehicleFeedback> feedback_topic(participant,
-                                                          wire::topic::kVehicleFeedback);
+                                                           wire::topic::kVehicleFeedback);
   wire::Writer<platoon_wire_VehicleFeedback> writer(participant, feedback_topic,
                                                     wire::Qos::lossless());
   feedback_writer = &writer;
@@ -278,18 +340,20 @@ int GatewayApp::Impl::loop() {
   dds_listener_t* listener = dds_create_listener(this);
   dds_lset_data_available(listener, &Impl::on_data_available);
   const wire::Qos qos = wire::Qos::lossless();
-  wire::Entity reader(wire::check(
-      dds_create_reader(participant.get(), command_topic.get(), qos.get(), listener),
-      "dds_create_reader " + command_topic.name()));
+  wire::Entity reader(
+      wire::check(dds_create_reader(participant.get(), command_topic.get(), qos.get(), listener),
+                  "dds_create_reader " + command_topic.name()));
   dds_delete_listener(listener);
 
-  spdlog::info("can-gateway: {} ({}), vehicles [{}], domain {}; envelope accel [{}, {}] m/s2, "
-               "jerk {} m/s3, watchdog {} ms -> {} m/s2",
-               config.interface, config.fd ? "CAN FD" : "classic CAN",
-               fmt::join(config.vehicles, ","), config.domain_id, config.envelope.min_accel_mps2,
-               config.envelope.max_accel_mps2, config.envelope.max_jerk_mps3,
-               std::chrono::duration_cast<std::chrono::milliseconds>(config.envelope.watchdog_timeout).count(),
-               config.envelope.safe_accel_mps2);
+  spdlog::info(
+      "can-gateway: {} ({}), vehicles [{}], domain {}{}; envelope accel [{}, {}] m/s2, "
+      "jerk {} m/s3, watchdog {} ms -> {} m/s2",
+      config.interface, config.fd ? "CAN FD" : "classic CAN", fmt::join(config.vehicles, ","),
+      config.domain_id, config.commanders.empty() ? "" : " (secure: commands only from agent-<id>)",
+      config.envelope.min_accel_mps2, config.envelope.max_accel_mps2, config.envelope.max_jerk_mps3,
+      std::chrono::duration_cast<std::chrono::milliseconds>(config.envelope.watchdog_timeout)
+          .count(),
+      config.envelope.safe_accel_mps2);
 
   std::vector<Received> batch;
   std::vector<can::Frame> due;
@@ -304,9 +368,11 @@ int GatewayApp::Impl::loop() {
     if (stop.load()) break;
 
     const auto now = MonoClock::now();
-    auto deadline = std::min({core.next_deadline(), next_stats, now + std::chrono::milliseconds(100)});
+    auto deadline =
+        std::min({core.next_deadline(), next_stats, now + std::chrono::milliseconds(100)});
     if (!bus) deadline = std::min(deadline, next_reopen);
-    const auto wait_ms = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now).count();
+    const auto wait_ms =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - now).count();
     epoll_event events[4];
     const int n = ::epoll_wait(epoll->get(), events, 4,
                                static_cast<int>(std::clamp<long long>(wait_ms + 1, 0, 100)));
@@ -323,6 +389,10 @@ int GatewayApp::Impl::loop() {
           batch.swap(queue);
         }
         for (const Received& item : batch) {
+          if (!item.authorized) {
+            refuse(item);
+            continue;
+          }
           if (auto frame = core.on_command(item.vehicle, item.command, MonoClock::now(), wall_ns()))
             write_frame(*frame, item.command.source_time_ns, item.received_ns);
         }
@@ -354,9 +424,15 @@ int GatewayApp::Impl::loop() {
 
 GatewayApp::GatewayApp(GatewayConfig config) : impl_(std::make_unique<Impl>(std::move(config))) {}
 GatewayApp::~GatewayApp() = default;
-int GatewayApp::run() { return impl_->loop(); }
-void GatewayApp::request_stop() { impl_->stop.store(true); }
-const GatewayCounters& GatewayApp::counters() const { return impl_->core.counters(); }
+int GatewayApp::run() {
+  return impl_->loop();
+}
+void GatewayApp::request_stop() {
+  impl_->stop.store(true);
+}
+const GatewayCounters& GatewayApp::counters() const {
+  return impl_->core.counters();
+}
 LatencyStats GatewayApp::latency() const {
   std::vector<double> copy = impl_->latencies_us;
   return summarize(copy);

@@ -9,12 +9,13 @@ namespace platoon::gateway {
 std::string GatewayCounters::summary() const {
   return fmt::format(
       "sent={} dropped={} rejected={} (commands in={} forwarded={} clamped={} nonfinite={} "
-      "invalid={} stale={} out_of_order={}; watchdog trips={} frames={}; status frames={}; "
+      "invalid={} stale={} out_of_order={} identity={}; watchdog trips={} frames={}; status "
+      "frames={}; "
       "feedback ok={} bad_crc={} bad_counter={} bad_length={} lost={}; ignored={})",
       frames_sent, frames_dropped, rejected(), commands_in, commands_forwarded, commands_clamped,
-      rejected_nonfinite, rejected_invalid, rejected_stale, rejected_out_of_order, watchdog_trips,
-      watchdog_frames, status_frames, feedback_ok, feedback_bad_crc, feedback_bad_counter,
-      feedback_bad_length, feedback_lost, frames_ignored);
+      rejected_nonfinite, rejected_invalid, rejected_stale, rejected_out_of_order,
+      rejected_identity, watchdog_trips, watchdog_frames, status_frames, feedback_ok,
+      feedback_bad_crc, feedback_bad_counter, feedback_bad_length, feedback_lost, frames_ignored);
 }
 
 GatewayCore::GatewayCore(GatewayCoreConfig config) : config_(std::move(config)) {
@@ -28,8 +29,8 @@ GatewayCore::GatewayCore(GatewayCoreConfig config) : config_(std::move(config)) 
         "limits and positive watchdog/safe periods");
   for (unsigned v : config_.vehicles) {
     if (v >= can::kMaxVehicles)
-      throw std::invalid_argument(fmt::format("vehicle {} has no CAN ids (0..{})", v,
-                                              can::kMaxVehicles - 1));
+      throw std::invalid_argument(
+          fmt::format("vehicle {} has no CAN ids (0..{})", v, can::kMaxVehicles - 1));
     channels_.try_emplace(v, config_);
   }
 }
@@ -66,15 +67,24 @@ std::optional<can::Frame> GatewayCore::on_command(unsigned vehicle, const can::C
   ++counters_.commands_in;
   const auto result = ch.envelope.on_command(command, now, now_wall_ns);
   switch (result.verdict) {
-    case can::Verdict::Forwarded: break;
+    case can::Verdict::Forwarded:
+      break;
     case can::Verdict::Clamped:
       ++counters_.commands_clamped;
       ++ch.cmd_clamped;
       break;
-    case can::Verdict::RejectedNonFinite: ++counters_.rejected_nonfinite; break;
-    case can::Verdict::RejectedInvalid: ++counters_.rejected_invalid; break;
-    case can::Verdict::RejectedStale: ++counters_.rejected_stale; break;
-    case can::Verdict::RejectedOutOfOrder: ++counters_.rejected_out_of_order; break;
+    case can::Verdict::RejectedNonFinite:
+      ++counters_.rejected_nonfinite;
+      break;
+    case can::Verdict::RejectedInvalid:
+      ++counters_.rejected_invalid;
+      break;
+    case can::Verdict::RejectedStale:
+      ++counters_.rejected_stale;
+      break;
+    case can::Verdict::RejectedOutOfOrder:
+      ++counters_.rejected_out_of_order;
+      break;
   }
   if (!result.output) {
     ++ch.cmd_rejected;
@@ -82,6 +92,14 @@ std::optional<can::Frame> GatewayCore::on_command(unsigned vehicle, const can::C
   }
   ++counters_.commands_forwarded;
   return command_frame(vehicle, ch, *result.output);
+}
+
+void GatewayCore::on_unauthorized(unsigned vehicle) {
+  auto it = channels_.find(vehicle);
+  if (it == channels_.end()) return;
+  ++counters_.commands_in;
+  ++counters_.rejected_identity;
+  ++it->second.cmd_rejected;
 }
 
 void GatewayCore::on_tick(MonoClock::time_point now, std::vector<can::Frame>& out) {
@@ -101,7 +119,7 @@ void GatewayCore::on_tick(MonoClock::time_point now, std::vector<can::Frame>& ou
 }
 
 std::optional<FeedbackSample> GatewayCore::on_frame(const can::Frame& frame,
-                                                   std::int64_t now_wall_ns) {
+                                                    std::int64_t now_wall_ns) {
   const auto info = can::classify(frame.id);
   if (!info || info->kind != can::MessageKind::Feedback || !serves(info->vehicle)) {
     ++counters_.frames_ignored;  // our own commands/status (loopback), other nodes
@@ -110,8 +128,10 @@ std::optional<FeedbackSample> GatewayCore::on_frame(const can::Frame& frame,
   Channel& ch = channels_.at(info->vehicle);
   const auto decoded = can::decode_feedback(frame);
   if (!decoded) {
-    if (decoded.error == can::DecodeError::BadCrc) ++counters_.feedback_bad_crc;
-    else ++counters_.feedback_bad_length;
+    if (decoded.error == can::DecodeError::BadCrc)
+      ++counters_.feedback_bad_crc;
+    else
+      ++counters_.feedback_bad_length;
     ++ch.fb_rejected;
     return std::nullopt;
   }
@@ -136,8 +156,10 @@ std::optional<FeedbackSample> GatewayCore::on_frame(const can::Frame& frame,
 }
 
 void GatewayCore::count_write(can::IoStatus status) {
-  if (status == can::IoStatus::Ok) ++counters_.frames_sent;
-  else ++counters_.frames_dropped;
+  if (status == can::IoStatus::Ok)
+    ++counters_.frames_sent;
+  else
+    ++counters_.frames_dropped;
 }
 
 MonoClock::time_point GatewayCore::next_deadline() const {

@@ -1,4 +1,4 @@
 platoon_unit_test(can_tests
   SOURCES test_crc8.cpp test_codec.cpp test_dbc.cpp test_counter.cpp test_envelope.cpp
           test_gateway_core.cpp test_ecu_model.cpp test_gateway_app.cpp
-  LIBS platoon::can platoon::gateway platoon::ecu)
+  LIBS platoon::can platoon::gateway platoon::ecu nlohmann_json::nlohmann_json)

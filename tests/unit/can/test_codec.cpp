@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "../../support/fault_table.hpp"
 #include "platoon/can/codec.hpp"
 
 using namespace platoon::can;
@@ -87,6 +88,9 @@ TEST(Codec, SaturatesToTheSignalRange) {
 }
 
 TEST(Codec, RejectsBadCrcLengthAndKind) {
+  platoon::test::FaultRow fault_row("CAN frame with bad CRC, wrong length or wrong kind",
+                                    "decode corrupted command/feedback frames",
+                                    "rejected with the reason", "refused");
   Frame f = encode(2, FeedbackFrame{20.0, 0.5, true, 0, 1});
   for (std::size_t byte = 0; byte < 8; ++byte) {
     Frame bad = f;

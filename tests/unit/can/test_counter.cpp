@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "../../support/fault_table.hpp"
 #include "platoon/can/counter.hpp"
 
 using namespace platoon::can;
@@ -18,6 +19,9 @@ TEST(CounterCheck, AcceptsSequenceAcrossTheWrap) {
 }
 
 TEST(CounterCheck, RepeatedIsRejectedGapsCountedBigJumpRejected) {
+  platoon::test::FaultRow fault_row("CAN frame with a stuck or jumping rolling counter",
+                                    "the same counter twice, a gap, a big jump",
+                                    "repeat and big jump rejected, gaps counted", "refused");
   CounterCheck check(3);
   check.check(5);
   EXPECT_EQ(check.check(5), CounterResult::Repeated);
@@ -26,6 +30,6 @@ TEST(CounterCheck, RepeatedIsRejectedGapsCountedBigJumpRejected) {
   EXPECT_EQ(check.last_lost(), 2u);
   EXPECT_EQ(check.check(15), CounterResult::WrongSequence);
   EXPECT_FALSE(CounterCheck::accepted(CounterResult::WrongSequence));
-  EXPECT_EQ(check.check(0), CounterResult::Ok);  // resynchronised on 15
+  EXPECT_EQ(check.check(0), CounterResult::Ok);              // resynchronised on 15
   EXPECT_EQ(check.check(15), CounterResult::WrongSequence);  // going back is a jump of 15
 }

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "../../support/fault_table.hpp"
 #include "platoon/ecu/ecu_model.hpp"
 
 using namespace platoon;
@@ -44,6 +45,10 @@ TEST(EcuModel, StopsInsteadOfReversing) {
 }
 
 TEST(EcuModel, DropsBadCrcAndCounterAndOtherVehicles) {
+  platoon::test::FaultRow fault_row(
+      "ECU side: command frames with bad CRC, stuck counter, another vehicle's id",
+      "feed them to the ECU emulator", "dropped and counted; the ECU keeps the last good command",
+      "refused");
   ecu::EcuModel m(config());
   const auto now = ecu::Mono::now();
   ASSERT_EQ(m.on_frame(command(0.5, 0), now), ecu::FrameResult::Accepted);

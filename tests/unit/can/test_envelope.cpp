@@ -4,6 +4,7 @@
 
 #include <limits>
 
+#include "../../support/fault_table.hpp"
 #include "platoon/can/envelope.hpp"
 
 using namespace platoon::can;
@@ -25,10 +26,16 @@ struct Envelope : ::testing::Test {
   MonoClock::time_point t0{std::chrono::seconds(1000)};
   std::int64_t wall0 = 1'700'000'000'000'000'000;
   Command cmd(std::uint32_t seq, double a, std::int64_t age_ns = 0) {
-    return Command{seq, seq, a, true, wall0 + static_cast<std::int64_t>(seq) * 100'000'000 - age_ns,
+    return Command{seq,
+                   seq,
+                   a,
+                   true,
+                   wall0 + static_cast<std::int64_t>(seq) * 100'000'000 - age_ns,
                    static_cast<std::int64_t>(seq) * 100'000'000};
   }
-  std::int64_t wall(std::uint32_t seq) { return wall0 + static_cast<std::int64_t>(seq) * 100'000'000; }
+  std::int64_t wall(std::uint32_t seq) {
+    return wall0 + static_cast<std::int64_t>(seq) * 100'000'000;
+  }
   MonoClock::time_point at(std::uint32_t seq) { return t0 + seq * 100ms; }
 };
 }  // namespace
@@ -72,10 +79,13 @@ TEST_F(Envelope, ClampsJerkBetweenFrames) {
 }
 
 TEST_F(Envelope, RejectsNonFiniteAndInvalid) {
+  platoon::test::FaultRow fault_row("AccelCommand with NaN/inf or valid = false",
+                                    "gateway envelope", "rejected and counted, never on the bus",
+                                    "refused");
   CommandEnvelope e(config());
-  for (double bad : {std::numeric_limits<double>::quiet_NaN(),
-                     std::numeric_limits<double>::infinity(),
-                     -std::numeric_limits<double>::infinity()}) {
+  for (double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+        -std::numeric_limits<double>::infinity()}) {
     const auto r = e.on_command(cmd(1, bad), at(1), wall(1));
     EXPECT_EQ(r.verdict, Verdict::RejectedNonFinite);
     EXPECT_FALSE(r.output);
@@ -89,9 +99,11 @@ TEST_F(Envelope, RejectsNonFiniteAndInvalid) {
 }
 
 TEST_F(Envelope, RejectsStaleAndOutOfOrder) {
+  platoon::test::FaultRow fault_row("AccelCommand replayed, stale or out of order",
+                                    "gateway envelope", "rejected and counted, never on the bus",
+                                    "refused");
   CommandEnvelope e(config());
-  EXPECT_EQ(e.on_command(cmd(1, 0.1, 300'000'000), at(1), wall(1)).verdict,
-            Verdict::RejectedStale);
+  EXPECT_EQ(e.on_command(cmd(1, 0.1, 300'000'000), at(1), wall(1)).verdict, Verdict::RejectedStale);
   EXPECT_EQ(e.on_command(cmd(1, 0.1, 200'000'000), at(1), wall(1)).verdict, Verdict::Forwarded);
   EXPECT_EQ(e.on_command(cmd(5, 0.1), at(5), wall(5)).verdict, Verdict::Forwarded);
   EXPECT_EQ(e.on_command(cmd(4, 0.1), at(5), wall(5)).verdict, Verdict::RejectedOutOfOrder);
@@ -99,6 +111,9 @@ TEST_F(Envelope, RejectsStaleAndOutOfOrder) {
 }
 
 TEST_F(Envelope, WatchdogFiresAfterTheTimeoutAndRepeatsTheSafeCommand) {
+  platoon::test::FaultRow fault_row(
+      "commands stop (agent or DDS gone)", "gateway watchdog",
+      "after the timeout the configured safe command, never the stale one", "survived");
   CommandEnvelope e(config());
   EXPECT_FALSE(e.on_tick(at(0) + 10s));  // never before the first command
   e.on_command(cmd(1, 0.0), at(1), wall(1));

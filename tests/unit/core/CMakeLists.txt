@@ -15,4 +15,5 @@ platoon_unit_test(core_tests
     test_congestion_control.cpp
     test_profile_switch.cpp
     test_trace_bounds.cpp
+    test_sample_checks.cpp
   LIBS platoon::core Boost::headers)

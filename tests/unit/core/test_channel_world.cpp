@@ -178,3 +178,65 @@ TEST(VehicleLogic, DropPolicyIgnoresStaleNeighboursExtrapolateUsesThem) {
 
 }  // namespace
 }  // namespace platoon::core
+
+namespace platoon::core {
+namespace {
+
+TEST(ChannelWorld, AbsentSenderIsCountedAbsentNotUnmodeledAndCarriedForwardAtConstantSpeed) {
+  const Scenario s = scenario_with("ideal {}");
+  ChannelWorld world(s);
+  std::vector<std::optional<BsmInfo>> bsms;
+  for (unsigned i = 0; i < 5; ++i) bsms.push_back(BsmInfo{i, 0, -25.0 * i, 20.0, 1.0});
+  world.step(0, bsms);
+  std::vector<bool> absent(5, false);
+  absent[0] = true;
+  bsms[0].reset();
+  WorldStep out;
+  for (std::uint32_t k = 1; k <= 30; ++k) {
+    for (unsigned i = 1; i < 5; ++i) bsms[i] = BsmInfo{i, k, -25.0 * i, 20.0, 0.0};
+    out = world.step(k, bsms, absent);
+  }
+  for (const LinkRow& e : out.events) {
+    if (e.sender != 0) continue;
+    EXPECT_EQ(e.outcome, LinkOutcome::Absent);
+    EXPECT_EQ(e.reason, LossReason::SenderAbsent);
+  }
+  const ChannelCounters& c = world.counters();
+  EXPECT_EQ(c.tx, c.delivered + c.erased + c.unmodeled + c.absent);
+  EXPECT_EQ(c.absent, 30u * 3) << "the leader's 3 comm links, 30 steps";
+  EXPECT_EQ(c.absent_steps, 30u);
+  EXPECT_EQ(c.unmodeled, 0u);
+  EXPECT_EQ(c.deadline_misses, 0u);
+  // Accelerating for the 1 s obsolescence horizon, then at constant speed.
+  EXPECT_NEAR(out.truth[0].v_mps, 21.0, 1e-12);
+  EXPECT_NEAR(out.truth[0].x_m, 20.0 + 0.5 + 21.0 * 2.0, 1e-9);
+  EXPECT_DOUBLE_EQ(out.truth[0].a_mps2, 0.0);
+  EXPECT_NEAR(out.frames[1].radar->gap_m, out.truth[0].x_m - out.truth[1].x_m, 1e-12);
+}
+
+TEST(VehicleLogic, WithoutFramesTheRadarIsDeadReckonedAndResumeStartsAtTheGivenStep) {
+  const Scenario s = scenario_with("ideal {}", "leader { waypoint { t_s: 0 speed_mps: 20 } }");
+  VehicleLogic follower(s, 1);
+  const PlantState start = follower.state();
+  // In formation, same speed: the predecessor 25 m ahead at 20 m/s.
+  ASSERT_TRUE(follower.on_frame(RxContent{0, RadarMeasurement{25.0, 0.0}, {}}));
+  for (int k = 0; k < 20; ++k) {
+    EXPECT_NEAR(follower.step_without_frame(), 0.0, 1e-9) << "nothing to correct";
+  }
+  EXPECT_EQ(follower.step(), 21u);
+  EXPECT_NEAR(follower.state().x_m, start.x_m + 21 * 0.1 * 20.0, 1e-9);
+  // Predecessor believed 1 m/s faster: the follower speeds up.
+  VehicleLogic chaser(s, 1);
+  ASSERT_TRUE(chaser.on_frame(RxContent{0, RadarMeasurement{25.0, 1.0}, {}}));
+  EXPECT_GT(chaser.step_without_frame(), 0.0);
+
+  follower.resume_at(500, PlantState{1000.0, 19.0, 0.0});
+  EXPECT_EQ(follower.step(), 500u);
+  EXPECT_EQ(follower.current_bsm().step, 500u);
+  EXPECT_DOUBLE_EQ(follower.current_bsm().x_m, 1000.0);
+  EXPECT_FALSE(follower.on_frame(RxContent{499, RadarMeasurement{25.0, 0.0}, {}}));
+  EXPECT_TRUE(follower.on_frame(RxContent{500, RadarMeasurement{25.0, 0.0}, {}}));
+}
+
+}  // namespace
+}  // namespace platoon::core

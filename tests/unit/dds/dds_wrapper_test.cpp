@@ -117,8 +117,8 @@ TEST(DdsTyped, TransientLocalGivesTheLastSampleToALateReader) {
   Participant participant(155, loopback_config_xml());
   Topic<platoon_wire_RunStatus> topic(participant, topic::kRunStatus);
   Writer<platoon_wire_RunStatus> writer(participant, topic, Qos::latest_state());
-  writer.write(platoon_wire_RunStatus{platoon_wire_PHASE_RUNNING, 1, 0, 0, 0, 0, 0});
-  writer.write(platoon_wire_RunStatus{platoon_wire_PHASE_FINISHED, 9, 6, 5, 1, 0, 0});
+  writer.write(platoon_wire_RunStatus{platoon_wire_PHASE_RUNNING, 1, 0, 0, 0, 0, 0, 0, 0, {}});
+  writer.write(platoon_wire_RunStatus{platoon_wire_PHASE_FINISHED, 9, 6, 5, 1, 0, 0, 0, 0, {}});
   Reader<platoon_wire_RunStatus> late(participant, topic, Qos::latest_state());
   std::optional<platoon_wire_RunStatus> got;
   for (int i = 0; i < 200 && !got; ++i) {

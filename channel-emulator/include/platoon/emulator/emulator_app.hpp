@@ -23,9 +23,13 @@ struct EmulatorConfig {
   // A restarted emulator: start at the step the agents are at (their
   // latest Bsm) instead of 0, and restore the retained profile switches.
   bool resume = false;
-  unsigned expect_recorders = 0;      // wait for this many LinkEvent readers
+  unsigned expect_recorders = 0;  // wait for this many LinkEvent readers
   std::chrono::milliseconds discovery_timeout{30000};
   std::chrono::milliseconds stall_timeout{30000};  // lockstep: no BSM for this long
+  // An agent not heard from for this long (wall clock) while its Bsm is
+  // awaited is absent: the run goes on without it (lockstep stops waiting)
+  // and its links count as absent until it rejoins. DESIGN.md s3's 1000 ms.
+  std::chrono::milliseconds absent_timeout{1000};
 };
 
 class EmulatorApp {

@@ -25,6 +25,8 @@ struct ChannelCounters {
   std::uint64_t erased = 0;
   std::uint64_t unmodeled = 0;
   std::uint64_t deadline_misses = 0;  // missing BSMs (per sender)
+  std::uint64_t absent = 0;           // (BSM, receiver) pairs of absent senders
+  std::uint64_t absent_steps = 0;     // (sender, step) pairs while absent
 };
 
 // Outcome of a profile switch request.
@@ -39,6 +41,7 @@ struct SwitchResult {
 struct WorldStep {
   std::vector<RxContent> frames;  // one per vehicle, index = receiver
   std::vector<LinkRow> events;    // in link bit order
+  std::vector<BsmInfo> truth;     // the world's state of each vehicle at this step
 };
 
 class ChannelWorld {
@@ -47,8 +50,11 @@ class ChannelWorld {
 
   // bsms[i]: vehicle i's BSM of step k, or empty if it did not arrive (the
   // realtime deadline passed); then its last known state is extrapolated for
-  // the world and its links count the BSM as unmodeled.
-  WorldStep step(std::uint32_t k, std::span<const std::optional<BsmInfo>> bsms);
+  // the world and its links count the BSM as unmodeled. absent[i]: vehicle i's
+  // process is gone (declared absent): the same, but its links count the BSM
+  // as absent, not as an unmodeled loss.
+  WorldStep step(std::uint32_t k, std::span<const std::optional<BsmInfo>> bsms,
+                 const std::vector<bool>& absent = {});
 
   // Switches the targeted links to `update` from step `k` on (call it before
   // step(k)): each BSM is decided by exactly one model, none is lost or

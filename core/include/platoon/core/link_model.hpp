@@ -24,6 +24,7 @@ enum class LossReason {
   NotScheduled,  // no transmission this slot (congestion control)
   DeadlineMiss,  // unmodeled: BSM late at the realtime tick
   DdsGap,        // unmodeled: a sequence number never arrived
+  SenderAbsent,  // absent: the sender's process is gone (no Bsm for the absent timeout)
 };
 const char* to_string(LossReason reason);
 

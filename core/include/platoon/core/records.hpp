@@ -10,7 +10,9 @@
 
 namespace platoon::core {
 
-enum class LinkOutcome { Delivered, Erased, Unmodeled };
+// Absent: the sender's process was gone (declared absent by the emulator), so
+// its BSM was never transmitted; counted apart from unmodeled losses.
+enum class LinkOutcome { Delivered, Erased, Unmodeled, Absent };
 const char* to_string(LinkOutcome outcome);
 
 struct StateRow {

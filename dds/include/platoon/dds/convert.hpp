@@ -4,6 +4,7 @@
 
 #include "platoon.h"
 #include "platoon/core/records.hpp"
+#include "platoon/core/sample_checks.hpp"
 #include "platoon/core/vehicle_logic.hpp"
 
 namespace platoon::dds {
@@ -28,5 +29,8 @@ void set_target(platoon_wire_ProfileCommand& command, const core::ProfileTarget&
 
 platoon_wire_VehicleState to_wire(const core::StateRow& row);
 core::StateRow from_wire(const platoon_wire_VehicleState& state);
+
+platoon_wire_Rejections to_wire(const core::RejectionCounters& counters);
+core::RejectionCounters from_wire(const platoon_wire_Rejections& rejections);
 
 }  // namespace platoon::dds

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "platoon/dds/entity.hpp"
@@ -79,7 +80,8 @@ class Reader {
                       "dds_create_reader " + topic.name())) {}
 
   // Takes every available sample (loaned, no copy) and calls on_sample(const
-  // T&) for each valid one. Returns the number taken or a negative DDS code.
+  // T&) -- or on_sample(const T&, const dds_sample_info_t&) -- for each valid
+  // one. Returns the number taken or a negative DDS code.
   template <class F>
   dds_return_t take_each(F&& on_sample) {
     constexpr int32_t kBatch = 64;
@@ -90,8 +92,13 @@ class Reader {
       const dds_return_t n = dds_take(entity_.get(), samples.data(), infos.data(), kBatch, kBatch);
       if (n < 0) return n;
       for (int32_t i = 0; i < n; ++i) {
-        if (infos[static_cast<std::size_t>(i)].valid_data) {
-          on_sample(*static_cast<const T*>(samples[static_cast<std::size_t>(i)]));
+        const dds_sample_info_t& info = infos[static_cast<std::size_t>(i)];
+        if (!info.valid_data) continue;
+        const T& sample = *static_cast<const T*>(samples[static_cast<std::size_t>(i)]);
+        if constexpr (std::is_invocable_v<F, const T&, const dds_sample_info_t&>) {
+          on_sample(sample, info);
+        } else {
+          on_sample(sample);
         }
       }
       if (n > 0) dds_return_loan(entity_.get(), samples.data(), n);

@@ -66,4 +66,12 @@ inline constexpr const char* kProfileAck = "platoon/ProfileAck";
 inline constexpr const char* kRetainedProfileCommand = "platoon/RetainedProfileCommand";
 }  // namespace topic
 
+// The command id of the sample a recorder writes on the retained topic after
+// its retained commands (at start, and after each new one). The topic keeps
+// the last sample of each instance (Qos::latest_state), so a writer's history
+// is each command once and then the newest marker, delivered in the order
+// written: a resuming emulator that has the marker of every recorder has all
+// their commands.
+inline constexpr const char* kEndOfRetainedCommands = "~end-of-retained-commands";
+
 }  // namespace platoon::dds

@@ -11,6 +11,8 @@
 
 #include "platoon.h"
 #include "platoon/core/records.hpp"
+#include "platoon/core/sample_checks.hpp"
+#include "platoon/core/scenario.hpp"
 
 namespace platoon::launcher {
 
@@ -34,6 +36,11 @@ class Recorder {
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 
+  // From now on samples that do not fit `scenario` (ids outside the platoon,
+  // a LinkEventBatch without exactly its comm links) are dropped and counted,
+  // like non-finite numbers and replayed steps always are.
+  void validate_for(const core::Scenario& scenario);
+
   // Waits up to `timeout` for data, then takes everything available.
   // Returns the number of samples taken.
   std::size_t poll(std::chrono::milliseconds timeout);
@@ -50,6 +57,12 @@ class Recorder {
   // a step the dead one had finished. The first decision is the one the
   // receivers used, so the repeat is not recorded.
   std::uint32_t repeated_link_batches() const { return repeated_link_batches_; }
+  // VehicleState and LinkEventBatch samples dropped by the checks.
+  const core::RejectionCounters& rejected() const { return rejected_; }
+  // What the agents reported they dropped (the newest count of each), summed.
+  core::RejectionCounters agents_rejected() const;
+  // Steps the agents ran on their own clock (no RxFrame: emulator gone).
+  std::uint64_t own_clock_steps() const { return own_clock_steps_; }
 
  private:
   struct Dds;
@@ -62,6 +75,12 @@ class Recorder {
   std::uint32_t link_batches_ = 0;
   std::uint32_t repeated_link_batches_ = 0;
   std::optional<std::uint32_t> last_link_step_;
+  std::optional<unsigned> vehicles_;
+  std::vector<core::LinkId> comm_links_;
+  std::map<unsigned, std::uint32_t> last_state_step_;
+  std::map<unsigned, core::RejectionCounters> agents_rejected_;
+  core::RejectionCounters rejected_;
+  std::uint64_t own_clock_steps_ = 0;
   std::vector<ProfileSwitch> switches_;
 };
 

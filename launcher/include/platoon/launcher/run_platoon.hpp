@@ -26,6 +26,10 @@ struct RunOptions {
   // Command prefix for each child, {child} -> "emulator" / "agent-<i>"; e.g.
   // "ip netns exec ns-{child}" runs every process in a namespace of its own.
   std::string wrap;
+  // DDS Security: the PKI directory (scripts/make-pki.sh); each child runs as
+  // its own identity (emulator, agent-<i>), the recorder as "recorder".
+  // Empty: plain DDS.
+  std::filesystem::path secure_dir;
 };
 
 // 0 on success, 1 when the run failed (message already printed), 128+signal.

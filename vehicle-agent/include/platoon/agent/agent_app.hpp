@@ -33,6 +33,10 @@ struct AgentConfig {
   // Plant::Can: no VehicleFeedback for this long (wall clock) means the HIL
   // loop is broken; the agent gives up (exit 5).
   std::chrono::milliseconds feedback_timeout{2000};
+  // A restarted agent: instead of starting at step 0, ask the emulator to
+  // take it back (it must have declared this vehicle absent) and continue
+  // from the world's state of the vehicle at the emulator's current step.
+  bool rejoin = false;
 };
 
 class AgentApp {
@@ -42,6 +46,9 @@ class AgentApp {
   AgentApp(const AgentApp&) = delete;
   AgentApp& operator=(const AgentApp&) = delete;
 
+  // Realtime: without RxFrames (the emulator is gone) the agent keeps
+  // stepping on its own clock with dead-reckoned radar (radar-only control
+  // once the BSMs are obsolete) and resynchronises when frames come back.
   // 0 when the scenario is done, 3 on a discovery or frame timeout, 5 when
   // the HIL feedback stops (Plant::Can), 128+signal.
   int run();

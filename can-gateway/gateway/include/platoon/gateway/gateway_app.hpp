@@ -8,12 +8,14 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "platoon/can/can_bus.hpp"
 #include "platoon/can/envelope.hpp"
+#include "platoon/dds/security.hpp"
 #include "platoon/gateway/gateway_core.hpp"
 
 namespace platoon::gateway {
@@ -24,6 +26,11 @@ struct GatewayConfig {
   std::vector<unsigned> vehicles;
   std::uint32_t domain_id = 0;
   std::string dds_config_xml;
+  // Secure mode: the one identity that may command each served vehicle (the
+  // GUID prefix of its agent-<id> certificate; dds::identity_prefix). A
+  // command written by any other participant is counted (rejected_identity),
+  // logged and dropped. Empty: plain DDS, which cannot tell writers apart.
+  std::map<unsigned, dds::IdentityPrefix> commanders;
   can::EnvelopeConfig envelope;
   std::chrono::nanoseconds status_period{std::chrono::milliseconds(100)};
   unsigned max_counter_delta = 3;

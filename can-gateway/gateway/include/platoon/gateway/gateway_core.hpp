@@ -20,27 +20,29 @@ namespace platoon::gateway {
 using can::MonoClock;
 
 struct GatewayCounters {
-  std::uint64_t commands_in = 0;        // AccelCommand samples for our vehicles
-  std::uint64_t commands_forwarded = 0; // became a frame (clamped or not)
+  std::uint64_t commands_in = 0;         // AccelCommand samples for our vehicles
+  std::uint64_t commands_forwarded = 0;  // became a frame (clamped or not)
   std::uint64_t commands_clamped = 0;
   std::uint64_t rejected_nonfinite = 0;
   std::uint64_t rejected_invalid = 0;
   std::uint64_t rejected_stale = 0;
   std::uint64_t rejected_out_of_order = 0;
+  std::uint64_t rejected_identity = 0;  // secure mode: not written by agent-<vehicle id>
   std::uint64_t watchdog_trips = 0;
   std::uint64_t watchdog_frames = 0;
   std::uint64_t status_frames = 0;
-  std::uint64_t frames_sent = 0;        // write() succeeded
-  std::uint64_t frames_dropped = 0;     // write() failed (ENOBUFS, ENETDOWN, ...)
-  std::uint64_t feedback_ok = 0;        // published as VehicleFeedback
+  std::uint64_t frames_sent = 0;     // write() succeeded
+  std::uint64_t frames_dropped = 0;  // write() failed (ENOBUFS, ENETDOWN, ...)
+  std::uint64_t feedback_ok = 0;     // published as VehicleFeedback
   std::uint64_t feedback_bad_crc = 0;
   std::uint64_t feedback_bad_counter = 0;  // repeated or out of sequence
   std::uint64_t feedback_bad_length = 0;
-  std::uint64_t feedback_lost = 0;      // counter gaps (frames missing)
-  std::uint64_t frames_ignored = 0;     // not a feedback frame of ours
+  std::uint64_t feedback_lost = 0;   // counter gaps (frames missing)
+  std::uint64_t frames_ignored = 0;  // not a feedback frame of ours
 
   std::uint64_t commands_rejected() const {
-    return rejected_nonfinite + rejected_invalid + rejected_stale + rejected_out_of_order;
+    return rejected_nonfinite + rejected_invalid + rejected_stale + rejected_out_of_order +
+           rejected_identity;
   }
   std::uint64_t feedback_rejected() const {
     return feedback_bad_crc + feedback_bad_counter + feedback_bad_length;
@@ -77,6 +79,9 @@ class GatewayCore {
   // A DDS command: the frame to write, if the envelope forwards it.
   std::optional<can::Frame> on_command(unsigned vehicle, const can::Command& command,
                                        MonoClock::time_point now, std::int64_t now_wall_ns);
+  // A command for `vehicle` written by another identity than the vehicle's
+  // own agent (secure mode): counted, never forwarded.
+  void on_unauthorized(unsigned vehicle);
   // Watchdog and status frames due at `now`, appended to `out`.
   void on_tick(MonoClock::time_point now, std::vector<can::Frame>& out);
   // A frame read from the bus: the feedback to publish, if it is a good one.
@@ -90,7 +95,8 @@ class GatewayCore {
 
  private:
   struct Channel {
-    explicit Channel(const GatewayCoreConfig& c) : envelope(c.envelope), fb_check(c.max_counter_delta) {}
+    explicit Channel(const GatewayCoreConfig& c)
+        : envelope(c.envelope), fb_check(c.max_counter_delta) {}
     can::CommandEnvelope envelope;
     can::RollingCounter cmd_counter;
     can::RollingCounter status_counter;

@@ -1,0 +1,346 @@
+// Profile files made by profile-gen: estimation of the tables (rows without
+// data named and filled explicitly), the text the emulator loads, seeded
+// reproducibility, and the committed profiles/ (valid, calibrated, and
+// byte-identical to a fresh regeneration).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "../../support/chi_square.hpp"
+#include "helpers.hpp"
+#include "platoon/core/markov.hpp"
+#include "platoon/core/scenario.hpp"
+#include "platoon/sidelink/profiles.hpp"
+
+namespace platoon::sidelink {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kProfilesDir = fs::path(PLATOON_SOURCE_DIR) / "profiles";
+
+// The parameters the committed profiles were made with (profiles/README.md);
+// the regeneration test below fails if they are not.
+Parameters committed_parameters() {
+  Parameters p;
+  p.seconds = 10;
+  return p;
+}
+const char* const kCommittedCommand = "profile-gen profiles --out profiles/ --seconds 10";
+
+fs::path scratch_dir(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("profile_gen_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  return dir;
+}
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  EXPECT_TRUE(in) << "cannot read " << path;
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+BinStats bin_with_pairs(const std::vector<std::pair<int, int>>& pairs, std::uint64_t copies = 1) {
+  BinStats b;
+  b.distance_m = 100;
+  for (std::uint64_t k = 0; k < copies; ++k)
+    for (const auto& [g, h] : pairs) {
+      b.pairs.add_pair(static_cast<std::uint32_t>(g), static_cast<std::uint32_t>(h));
+      ++b.gaps[static_cast<std::size_t>(h)];
+    }
+  return b;
+}
+
+void expect_valid_chain(const TableEstimate& t) {
+  ASSERT_EQ(t.tpm.rows(), 10);
+  ASSERT_EQ(t.tpm.cols(), 10);
+  EXPECT_FALSE(core::stochastic_error(t.tpm, 1e-12).has_value());
+  const Eigen::VectorXd mu = core::stationary_distribution(t.tpm);
+  double mean = 0.0;
+  for (int g = 0; g < 10; ++g) mean += (g + 1) * mu(g);
+  EXPECT_NEAR(t.pdr, 1.0 / mean, 1e-11);
+}
+
+TEST(TableEstimate, RowsAreTheNormalisedCountsOfConsecutiveGaps) {
+  const TableEstimate t = estimate_table(bin_with_pairs({{1, 1}, {1, 1}, {1, 2}, {2, 1}}, 5));
+  expect_valid_chain(t);
+  EXPECT_NEAR(t.tpm(0, 0), 2.0 / 3.0, 1e-11);
+  EXPECT_NEAR(t.tpm(0, 1), 1.0 / 3.0, 1e-11);
+  EXPECT_DOUBLE_EQ(t.tpm(1, 0), 1.0);
+  EXPECT_EQ(t.row_pairs[0], 15u);
+  EXPECT_EQ(t.row_pairs[1], 5u);
+  // Rows 3..10 saw no pair: filled with the next-gap law (15 x 1, 5 x 2 of 20), and named.
+  // (Entries are printed to 12 significant digits.)
+  EXPECT_EQ(t.fill, TableFill::RowsFromLaw);
+  EXPECT_EQ(t.filled_rows, (std::vector<int>{3, 4, 5, 6, 7, 8, 9, 10}));
+  for (int g = 3; g <= 10; ++g) {
+    EXPECT_DOUBLE_EQ(t.tpm(g - 1, 0), 0.75);
+    EXPECT_DOUBLE_EQ(t.tpm(g - 1, 1), 0.25);
+  }
+}
+
+TEST(TableEstimate, SeveralClosedClassesOrNoPairsStillGiveOneChainAndSayWhy) {
+  // 1 -> 1 only and 10 -> 10 only: two closed classes, no unique stationary law.
+  const TableEstimate split = estimate_table(bin_with_pairs({{1, 1}, {10, 10}, {10, 10}}));
+  expect_valid_chain(split);
+  EXPECT_EQ(split.fill, TableFill::Renewal);
+  EXPECT_EQ(split.filled_rows.size(), 10u);
+  EXPECT_NEAR(split.tpm(4, 0), 1.0 / 3.0, 1e-11);
+  EXPECT_NEAR(split.tpm(4, 9), 2.0 / 3.0, 1e-11);
+  // No pair at all, but single gaps: every row their law.
+  BinStats singles;
+  singles.gaps[2] = 3;
+  singles.gaps[30] = 7;
+  const TableEstimate renewal = estimate_table(singles);
+  expect_valid_chain(renewal);
+  EXPECT_EQ(renewal.fill, TableFill::Renewal);
+  EXPECT_DOUBLE_EQ(renewal.tpm(0, 1), 1.0);
+  // Nothing at all: the longest representable gap, said so.
+  const TableEstimate none = estimate_table(BinStats{});
+  expect_valid_chain(none);
+  EXPECT_EQ(none.fill, TableFill::NoData);
+  EXPECT_DOUBLE_EQ(none.tpm(3, 9), 1.0);
+  EXPECT_DOUBLE_EQ(none.pdr, 0.1);
+}
+
+// The smallest ring that holds the 700 m tables: 1500 m, radio range 750 m.
+Parameters tiny() {
+  return test::short_run(Parameters{}.density_veh_per_m, 1, 1500);
+}
+
+TEST(GeneratedProfiles, AreByteIdenticalForTheSameSeedAndLoadInTheEmulator) {
+  const auto a = generate_profiles(tiny(), RunControl{2, {}});
+  const auto b = generate_profiles(tiny(), RunControl{1, {}});
+  ASSERT_EQ(a.size(), 6u);
+  Parameters other = tiny();
+  other.seed = 9;
+  const auto c = generate_profiles(other, RunControl{2, {}});
+  const fs::path dir = scratch_dir("seeded");
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const std::string text = render_profile(a[k]);
+    EXPECT_EQ(text, render_profile(b[k])) << a[k].spec.name << ": jobs must not matter";
+    EXPECT_NE(text, render_profile(c[k])) << a[k].spec.name << ": the seed must matter";
+  }
+  const auto written = write_profiles(dir, a);
+  ASSERT_EQ(written.size(), 6u);
+  EXPECT_TRUE(stale_profiles(dir, a).empty());
+  EXPECT_EQ(stale_profiles(dir, c).size(), 6u);
+  for (std::size_t k = 0; k < written.size(); ++k) {
+    // The emulator's own loader accepts it (stochastic rows, one closed class).
+    const core::IpgProfile loaded = core::load_profile(written[k]);
+    EXPECT_EQ(loaded.name, a[k].spec.name);
+    EXPECT_EQ(loaded.congestion_control, a[k].spec.congestion_control);
+    ASSERT_EQ(loaded.tables.size(), 28u);
+    EXPECT_EQ(loaded.tables.front().distance_m, 25.0);
+    EXPECT_EQ(loaded.tables.back().distance_m, 700.0);
+    EXPECT_NE(loaded.provenance.find("GENERATED BY SIMULATION"), std::string::npos);
+    // Every generator parameter is recorded.
+    for (const auto& [flag, value] : parameter_list(a[k].parameters))
+      EXPECT_NE(loaded.provenance.find(flag + "=" + value), std::string::npos) << flag;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(GeneratedProfiles, RecordTheNonDefaultOptionsInTheCommand) {
+  Parameters p;
+  EXPECT_EQ(regenerate_command(p), "profile-gen profiles --out profiles/");
+  p.seconds = 10;
+  p.keep_probability = 0.8;
+  p.density_veh_per_m = 0.3;  // set per profile, not an option of `profiles`
+  EXPECT_EQ(regenerate_command(p),
+            "profile-gen profiles --out profiles/ --keep-probability 0.8 --seconds 10");
+  EXPECT_EQ(regenerate_command(committed_parameters()), kCommittedCommand);
+}
+
+// ------------------------------------------------------ committed profiles --
+
+const std::map<std::string, core::IpgProfile>& committed() {
+  static const std::map<std::string, core::IpgProfile> profiles = [] {
+    std::map<std::string, core::IpgProfile> out;
+    for (const ProfileSpec& spec : default_profile_specs())
+      out[spec.name] = core::load_profile(kProfilesDir / profile_file_name(spec));
+    return out;
+  }();
+  return profiles;
+}
+
+const core::IpgTable& table_at(const core::IpgProfile& p, double d) {
+  for (const core::IpgTable& t : p.tables)
+    if (t.distance_m == d) return t;
+  throw std::out_of_range("no table at that distance");
+}
+
+double implied_pdr(const core::IpgTable& t) {
+  double mean = 0.0;
+  for (int g = 0; g < 10; ++g) mean += (g + 1) * t.stationary(g);
+  return 1.0 / mean;
+}
+
+TEST(CommittedProfiles, AreGeneratedWithTheRecordedCommandAndLoad) {
+  ASSERT_EQ(committed().size(), 6u);
+  for (const auto& [name, p] : committed()) {
+    EXPECT_EQ(p.provenance.rfind("GENERATED BY SIMULATION", 0), 0u) << name;
+    EXPECT_NE(p.provenance.find(std::string("Regenerate: ") + kCommittedCommand), std::string::npos)
+        << name;
+    ASSERT_EQ(p.tables.size(), 28u) << name;
+    for (std::size_t i = 0; i < p.tables.size(); ++i)
+      EXPECT_EQ(p.tables[i].distance_m, 25.0 * static_cast<double>(i + 1)) << name;
+  }
+}
+
+// The simulated statistics each table's comment line records (render_profile).
+struct TableComment {
+  double delivered = 0.0;  // per packet
+  double deliveries_per_step = 0.0;
+  double long_gaps = 0.0;         // share of gaps above 10 steps
+  std::vector<double> row_pairs;  // observed pairs of each row
+};
+
+std::vector<TableComment> table_comments(const std::string& text) {
+  std::vector<TableComment> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    const auto at = [&](const std::string& key) {
+      const auto k = line.find(key);
+      return k == std::string::npos ? -1.0 : std::stod(line.substr(k + key.size()));
+    };
+    if (line.rfind("  row { p: [", 0) == 0 && !out.empty()) {
+      const auto k = line.find("] }  # ");
+      out.back().row_pairs.push_back(std::stod(line.substr(k + 7)));
+      continue;
+    }
+    if (line.rfind("  # ", 0) != 0 || line.find(" packets: delivered ") == std::string::npos)
+      continue;
+    TableComment c;
+    c.delivered = at("delivered ");
+    c.deliveries_per_step = at("deliveries per step ");
+    const auto gaps = line.find(" gaps, ");
+    c.long_gaps = gaps == std::string::npos ? -1.0 : std::stod(line.substr(gaps + 7));
+    out.push_back(c);
+  }
+  return out;
+}
+
+TEST(CommittedProfiles, BaseTablesComeFromTheCalibratedSimulation) {
+  // Per packet, the simulated delivery ratio of every Base table up to 300 m
+  // is the published one within the calibration tolerance.
+  const std::array<const char*, 3> names{"low-base", "medium-base", "high-base"};
+  for (std::size_t k = 0; k < 3; ++k) {
+    const auto comments =
+        table_comments(slurp(kProfilesDir / (std::string(names[k]) + ".textproto")));
+    ASSERT_EQ(comments.size(), 28u) << names[k];
+    for (std::size_t i = 0; i < 4; ++i) {
+      const std::size_t table = static_cast<std::size_t>(PublishedTable::distances_m[i] / 25.0) - 1;
+      EXPECT_NEAR(comments[table].delivered, PublishedTable::pdr[k][i], kCalibrationTolerance)
+          << names[k] << " " << PublishedTable::distances_m[i];
+    }
+  }
+}
+
+TEST(CommittedProfiles, TruncatingGapsAbove1000msOnlyRaisesTheImpliedDeliveryRatio) {
+  // 1/E_mu[g] of a chain fitted to the gaps of at most 10 steps is the mean
+  // of the short gaps only: never below the simulated deliveries per step
+  // (Palm: 1/mean of all gaps), far above it where long gaps are common
+  // (profiles/README.md, "What the tables imply").
+  for (const ProfileSpec& spec : default_profile_specs()) {
+    const auto comments = table_comments(slurp(kProfilesDir / profile_file_name(spec)));
+    const core::IpgProfile& p = committed().at(spec.name);
+    ASSERT_EQ(comments.size(), p.tables.size()) << spec.name;
+    for (std::size_t i = 0; i < p.tables.size(); ++i) {
+      EXPECT_GE(implied_pdr(p.tables[i]), comments[i].deliveries_per_step - 0.002)
+          << spec.name << " " << p.tables[i].distance_m;
+      EXPECT_GE(comments[i].long_gaps, 0.0);
+    }
+  }
+}
+
+TEST(CommittedProfiles, DeliverLessWithDensityAndLessPerStepUnderCc) {
+  for (const char* mode : {"base", "cc"})
+    for (double d = 25; d <= 400; d += 25) {
+      const double low = implied_pdr(table_at(committed().at(std::string("low-") + mode), d));
+      const double medium = implied_pdr(table_at(committed().at(std::string("medium-") + mode), d));
+      const double high = implied_pdr(table_at(committed().at(std::string("high-") + mode), d));
+      EXPECT_GT(low, medium) << mode << " " << d;
+      EXPECT_GT(medium, high) << mode << " " << d;
+    }
+  // J2945/1 at 0.3 veh/m (about 60 vehicles within 100 m): ITT ~ 240 ms, so
+  // at most ~0.42 deliveries per 100 ms step.
+  for (double d = 25; d <= 700; d += 25) {
+    EXPECT_LT(implied_pdr(table_at(committed().at("high-cc"), d)), 0.45) << d;
+    EXPECT_LT(implied_pdr(table_at(committed().at("high-cc"), d)),
+              implied_pdr(table_at(committed().at("high-base"), d)))
+        << d;
+  }
+}
+
+double iid_implied_pdr(double q) {
+  const std::vector<double> row = test::iid_row(q);
+  double mean = 0.0;
+  for (int g = 1; g <= 10; ++g) mean += g * row[static_cast<std::size_t>(g - 1)];
+  return 1.0 / mean;
+}
+
+TEST(CommittedProfiles, HighDensityRowsDifferFromAnIidTpmWithTheSameDeliveryRatio) {
+  // The i.i.d. TPM whose (truncated) delivery ratio is the table's, by
+  // bisection on q. Each generated row, as the counts it was estimated from
+  // (the file's comments), rejects it: Pearson's chi-square (cells with an
+  // expected count below 5 pooled), p < 1e-9.
+  const auto comments = table_comments(slurp(kProfilesDir / "high-base.textproto"));
+  for (const double d : {100.0, 200.0, 300.0}) {
+    const core::IpgTable& t = table_at(committed().at("high-base"), d);
+    const std::vector<double>& pairs = comments[static_cast<std::size_t>(d / 25.0) - 1].row_pairs;
+    ASSERT_EQ(pairs.size(), 10u);
+    const double target = implied_pdr(t);
+    double lo = 1e-6, hi = 1.0;
+    for (int k = 0; k < 100; ++k)
+      ((iid_implied_pdr(0.5 * (lo + hi)) < target) ? lo : hi) = 0.5 * (lo + hi);
+    const std::vector<double> iid = test::iid_row(0.5 * (lo + hi));
+    for (int g = 0; g < 3; ++g) {
+      std::vector<double> observed;
+      for (int h = 0; h < 10; ++h)
+        observed.push_back(t.tpm(g, h) * pairs[static_cast<std::size_t>(g)]);
+      EXPECT_LT(platoon::test::chi_square_rows({observed}, {iid}).p_value, 1e-9)
+          << d << " row " << g + 1;
+    }
+    // And the rows differ from one another (an i.i.d. link has them equal):
+    // row 2 has more than 4000 pairs here, a sampling error below 0.01.
+    EXPECT_GT(pairs[1], 4000.0) << d;
+    EXPECT_GT(t.tpm(0, 0) - t.tpm(1, 0), 0.05) << d;
+  }
+}
+
+TEST(Regeneration, CommittedFilesAreByteIdenticalToAFreshRunOfTheTool) {
+  const fs::path dir = scratch_dir("regen");
+  const std::string tool = PROFILE_GEN_EXE;
+  const std::string options =
+      std::string(kCommittedCommand)
+          .substr(std::string("profile-gen profiles --out profiles/").size());
+  const std::string cmd =
+      tool + " profiles --out " + dir.string() + options + " --quiet > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  std::set<std::string> names;
+  for (const ProfileSpec& spec : default_profile_specs()) {
+    names.insert(profile_file_name(spec));
+    EXPECT_EQ(slurp(dir / profile_file_name(spec)), slurp(kProfilesDir / profile_file_name(spec)))
+        << profile_file_name(spec) << " is stale: run " << kCommittedCommand;
+  }
+  std::set<std::string> present;
+  for (const auto& entry : fs::directory_iterator(kProfilesDir))
+    if (entry.path().extension() == ".textproto") present.insert(entry.path().filename().string());
+  EXPECT_EQ(present, names) << "no other profile is committed next to them";
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace platoon::sidelink
