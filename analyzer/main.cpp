@@ -335,6 +335,8 @@ int main(int argc, char** argv) {
       ->check(fin());
   figures->add_option("--kd", figures_options.kd, "Fig. 5 Kd (default: the worst scenario's)")
       ->check(fin());
+  figures->add_option("--calibration", figures_options.calibration_csv,
+                      "also plot a `profile-gen calibrate` calibration.csv against the table");
   figures->add_flag("--no-plot", no_plot, "write CSV and gnuplot scripts, do not run gnuplot");
   figures->add_flag("--no-progress", figures_quiet, "no progress lines on stderr");
 

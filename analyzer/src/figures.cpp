@@ -35,8 +35,9 @@ std::ofstream open_out(const fs::path& file) {
 
 // gnuplot SCRIPT with DIR as its working directory (no shell involved).
 void run_gnuplot(const fs::path& dir, const std::string& script) {
-  const std::string cd = "cd '" + dir.string() + "'";
-  const std::string path = (dir / script).string();
+  // Absolute: gnuplot loads the script after the cd.
+  const std::string cd = "cd '" + fs::absolute(dir).string() + "'";
+  const std::string path = fs::absolute(dir / script).string();
   std::vector<char*> argv = {const_cast<char*>("gnuplot"), const_cast<char*>("-e"),
                              const_cast<char*>(cd.c_str()), const_cast<char*>(path.c_str()),
                              nullptr};
@@ -247,6 +248,52 @@ json fig7(const FiguresOptions& o) {
   return out;
 }
 
+// ---- calibration of the sidelink generator ----
+// The loss split the generator must reproduce in shape (DESIGN.md s4, at
+// 0.1 veh/m): half duplex ~0.8 % everywhere, collisions 0.6 / 2.4 / 7.0 %
+// at 50 / 200 / 300 m, below sensing 16.9 / 59.4 % at 400 / 500 m.
+json calibration_figure(const FiguresOptions& o) {
+  const fs::path& source = *o.calibration_csv;
+  std::ifstream in(source);
+  if (!in) throw InputError(source.string(), "", "cannot open file");
+  std::string header;
+  std::getline(in, header);
+  if (header.rfind("density,distance_m,pdr_sim,pdr_table,half_duplex,collision,below_sensing", 0) !=
+      0)
+    throw InputError(source.string(), "header",
+                     "not a `profile-gen calibrate` calibration.csv: '" + header + "'");
+  fs::copy_file(source, o.out / "calibration.csv", fs::copy_options::overwrite_existing);
+  auto published = open_out(o.out / "calibration-published-losses.csv");
+  published << "distance_m,half_duplex,collision,below_sensing\n"
+               "50,0.008,0.006,0\n200,0.008,0.024,0\n300,0.008,0.070,0\n"
+               "400,0.008,,0.169\n500,0.008,,0.594\n";
+  auto gp = open_out(o.out / "calibration.gp");
+  gp << "set terminal pngcairo size 1300,520\nset output 'calibration.png'\n"
+        "set datafile separator ','\nset multiplot layout 1,2\nset xlabel 'distance (m)'\n"
+        "set title 'PDR: profile-gen (lines) vs Gonzalez-Martin et al. (points)'\n"
+        "set ylabel 'packet delivery ratio'\nset key bottom left\nplot ";
+  int n = 0;
+  for (const char* d : {"0.1", "0.2", "0.3"}) {
+    const std::string sel = fmt::format("(strcol(1) eq '{}' ? $2 : 1/0)", d);
+    gp << fmt::format(
+        "{}'calibration.csv' skip 1 using {}:3 with linespoints lc {} title '{} veh/m', "
+        "'calibration.csv' skip 1 using {}:4 with points pt 7 ps 1.5 lc {} notitle",
+        n > 0 ? ", " : "", sel, n + 1, d, sel, n + 1);
+    ++n;
+  }
+  gp << "\nset title 'losses at 0.1 veh/m: profile-gen (lines) vs published (points)'\n"
+        "set ylabel 'share of packets'\nset key top left\n"
+        "sel(c) = (strcol(1) eq '0.1' ? column(c) : 1/0)\n"
+        "plot 'calibration.csv' skip 1 using 2:(sel(5)) with linespoints lc 1 title 'half duplex', "
+        "'calibration.csv' skip 1 using 2:(sel(6)) with linespoints lc 2 title 'collision', "
+        "'calibration.csv' skip 1 using 2:(sel(7)) with linespoints lc 3 title 'below sensing', "
+        "'calibration-published-losses.csv' skip 1 using 1:2 with points pt 7 lc 1 notitle, "
+        "'calibration-published-losses.csv' skip 1 using 1:3 with points pt 7 lc 2 notitle, "
+        "'calibration-published-losses.csv' skip 1 using 1:4 with points pt 7 lc 3 notitle\n"
+        "unset multiplot\n";
+  return {{"csv", source.string()}};
+}
+
 // ---- the paper's claims, checked on the numbers ----
 struct Claim {
   std::string text;
@@ -340,6 +387,10 @@ void write_index(const FiguresOptions& o, const json& result) {
         "<h2>{}</h2><img src='{}.png' alt='{}'><p>data: <a href='{}.csv'>"
         "{}.csv</a>, script: <a href='{}.gp'>{}.gp</a></p>\n",
         caption, name, caption, name, name, name, name);
+  if (result.contains("calibration"))
+    html << "<h2>Sidelink generator calibration (DESIGN.md s4)</h2><img src='calibration.png' "
+            "alt='calibration'><p>data: calibration.csv (profile-gen calibrate), "
+            "calibration-published-losses.csv</p>\n";
   html << "<h2>Numbers</h2><pre>" << result.dump(2) << "</pre></body></html>\n";
 }
 
@@ -362,12 +413,14 @@ json make_figures(const FiguresOptions& o) {
   step("fig. 7: eps counterexample");
   result["fig7_crossings"] = fig7(o);
   result["claims"] = check_claims(sweep, result["fig6"]);
+  if (o.calibration_csv) result["calibration"] = calibration_figure(o);
   // fig2.csv paths are relative to out; fig5 rows already in result.
   if (o.plot) {
     for (const char* script : {"fig2.gp", "fig3.gp", "fig5.gp", "fig6.gp", "fig7.gp"}) {
       step(script);
       run_gnuplot(o.out, script);
     }
+    if (o.calibration_csv) run_gnuplot(o.out, "calibration.gp");
   }
   write_index(o, result);
   std::ofstream(o.out / "figures.json") << result.dump(2) << "\n";

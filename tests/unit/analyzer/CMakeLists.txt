@@ -80,3 +80,21 @@ analyzer_cli_test(figures_bad_profiles "figures --out figs --profiles ${data} --
   "low-base.textproto: cannot open")
 analyzer_cli_test(nan_gain "stability ${PROJECT_SOURCE_DIR}/scenarios/best.textproto --kp nan" 2
   "--kp: nan is not a finite number")
+
+# The generator's calibration, plotted by the analyzer against the published
+# table (issue 8, item 3): profile-gen's CSV is what `figures --calibration`
+# reads.
+add_test(NAME analyzer_cli.figures_calibration
+         COMMAND bash -c "set -e; rm -rf cal figs-cal
+           '$<TARGET_FILE:profile-gen>' calibrate --out cal --seconds 1 --jobs 1 --quiet
+           '$<TARGET_FILE:analyzer>' figures --out figs-cal --calibration cal/calibration.csv \
+             --scenarios '${PROJECT_SOURCE_DIR}/scenarios' --profiles '${PROJECT_SOURCE_DIR}/profiles' \
+             --no-progress > /dev/null
+           test -s figs-cal/calibration.png
+           grep -q 'calibration.png' figs-cal/index.html
+           test \"$(head -1 figs-cal/calibration.csv)\" = \"$(head -1 cal/calibration.csv)\""
+         WORKING_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}")
+set_tests_properties(analyzer_cli.figures_calibration PROPERTIES LABELS unit TIMEOUT 300)
+analyzer_cli_test(figures_bad_calibration
+  "figures --out figs-bad --calibration ${data}/links_small.csv --no-plot --no-progress --scenarios ${PROJECT_SOURCE_DIR}/scenarios --profiles ${PROJECT_SOURCE_DIR}/profiles" 2
+  "links_small.csv: header: not a `profile-gen calibrate` calibration.csv")

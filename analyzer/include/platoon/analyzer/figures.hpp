@@ -13,6 +13,9 @@
 //   Fig. 6  mean |spacing error|, mean speed and acceleration difference vs
 //           gap, 3 densities x Base/CC (the worst scenario's manoeuvre).
 //   Fig. 7  the eps counterexample: Markov rho(S) and Bernoulli R2 over eps.
+//   Calibration (with a `profile-gen calibrate` CSV): the generator's PDR
+//           against the published table, and its loss breakdown against the
+//           published one at 0.1 veh/m (DESIGN.md s4).
 #include <filesystem>
 #include <functional>
 #include <nlohmann/json.hpp>
@@ -23,10 +26,11 @@ namespace platoon::analyzer {
 
 struct FiguresOptions {
   std::filesystem::path out;
-  std::filesystem::path scenarios_dir = "scenarios";  // ideal, best, worst .textproto
-  std::filesystem::path profiles_dir = "profiles";    // <density>-<base|cc>.textproto
-  std::optional<double> kp, kd;                       // Fig. 5 gains (default: the scenario's)
-  bool plot = true;                                   // run gnuplot (else CSV + scripts only)
+  std::filesystem::path scenarios_dir = "scenarios";     // ideal, best, worst .textproto
+  std::filesystem::path profiles_dir = "profiles";       // <density>-<base|cc>.textproto
+  std::optional<double> kp, kd;                          // Fig. 5 gains (default: the scenario's)
+  std::optional<std::filesystem::path> calibration_csv;  // profile-gen calibrate output
+  bool plot = true;                                      // run gnuplot (else CSV + scripts only)
   std::function<void(const std::string&)> progress;
 };
 
