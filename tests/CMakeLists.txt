@@ -14,8 +14,8 @@ function(platoon_unit_test name)
   target_compile_definitions(${name} PRIVATE
     PLATOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     PLATOON_FAULT_TABLE_DIR="${PLATOON_FAULT_TABLE_DIR}")
-  gtest_discover_tests(${name} TEST_PREFIX "${name}." PROPERTIES LABELS unit
-                       DISCOVERY_TIMEOUT 60 FIXTURES_SETUP fault_rows)
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS unit FIXTURES_SETUP fault_rows)
 endfunction()
 
 add_subdirectory(unit)

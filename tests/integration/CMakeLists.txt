@@ -11,10 +11,12 @@ add_dependencies(integration_tests platoon channel-emulator vehicle-agent)
 # Tests on the realtime clock run alone: a lockstep run beside them takes
 # both cores and makes their agents miss 100 ms ticks.
 gtest_discover_tests(integration_tests TEST_PREFIX "integration." TEST_FILTER "-*Realtime*"
-                     PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60 TIMEOUT 600
+                     DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS integration TIMEOUT 600
                      FIXTURES_SETUP fault_rows)
 gtest_discover_tests(integration_tests TEST_PREFIX "integration." TEST_FILTER "*Realtime*"
-                     PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60 TIMEOUT 600
+                     DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS integration TIMEOUT 600
                      RUN_SERIAL TRUE FIXTURES_SETUP fault_rows)
 
 
@@ -28,8 +30,8 @@ target_compile_definitions(fault_tests PRIVATE
   PLATOON_FAULT_TABLE_DIR="${PLATOON_FAULT_TABLE_DIR}")
 target_link_libraries(fault_tests PRIVATE platoon::dds)
 add_dependencies(fault_tests platoon channel-emulator vehicle-agent)
-gtest_discover_tests(fault_tests TEST_PREFIX "faults." PROPERTIES LABELS "faults;integration"
-                     DISCOVERY_TIMEOUT 60 TIMEOUT 600 RUN_SERIAL TRUE FIXTURES_SETUP fault_rows)
+gtest_discover_tests(fault_tests TEST_PREFIX "faults." DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS "faults;integration" TIMEOUT 600 RUN_SERIAL TRUE FIXTURES_SETUP fault_rows)
 
 # `analyzer live` joining a platoon of real processes (label "integration").
 add_executable(analyzer_live_tests analyzer_live_test.cpp process_support.cpp)
@@ -40,5 +42,6 @@ target_compile_definitions(analyzer_live_tests PRIVATE
   PLATOON_BIN_DIR="$<TARGET_FILE_DIR:platoon>")
 add_dependencies(analyzer_live_tests platoon analyzer channel-emulator vehicle-agent)
 gtest_discover_tests(analyzer_live_tests TEST_PREFIX "integration."
-                     PROPERTIES LABELS integration DISCOVERY_TIMEOUT 60 TIMEOUT 300)
+                     DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS integration TIMEOUT 300)
 

@@ -10,5 +10,5 @@ target_compile_definitions(security_tests PRIVATE
   PLATOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PLATOON_BIN_DIR="$<TARGET_FILE_DIR:platoon>")
 add_dependencies(security_tests platoon channel-emulator vehicle-agent can-gateway security-probe)
-gtest_discover_tests(security_tests TEST_PREFIX "security." PROPERTIES LABELS security
-                     DISCOVERY_TIMEOUT 60 TIMEOUT 300)
+gtest_discover_tests(security_tests TEST_PREFIX "security." DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS security TIMEOUT 300)
