@@ -29,22 +29,6 @@ std::filesystem::path test_data(const std::string& name) {
   return kSourceDir / "tests" / "integration" / "data" / (name + ".textproto");
 }
 
-CommandResult platoon_run(const std::filesystem::path& scenario_file,
-                          const std::filesystem::path& out, int domain,
-                          std::vector<std::string> extra = {}) {
-  std::vector<std::string> argv = {(kBinDir / "platoon").string(),
-                                   "run",
-                                   scenario_file.string(),
-                                   "--out",
-                                   out.string(),
-                                   "--domain",
-                                   std::to_string(domain),
-                                   "--no-progress"};
-  argv.insert(argv.end(), extra.begin(), extra.end());
-  std::filesystem::create_directories(out.parent_path());
-  return run_command(argv, 300s, out.string() + ".log");
-}
-
 nlohmann::json summary_of(const std::filesystem::path& out) {
   return nlohmann::json::parse(read_file(out / "summary.json"));
 }

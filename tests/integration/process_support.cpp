@@ -70,4 +70,20 @@ TempDir::~TempDir() {
   if (!failed) std::filesystem::remove_all(path_);
 }
 
+CommandResult platoon_run(const std::filesystem::path& scenario_file,
+                          const std::filesystem::path& out, int domain,
+                          const std::vector<std::string>& extra) {
+  std::vector<std::string> argv = {(kBinDir / "platoon").string(),
+                                   "run",
+                                   scenario_file.string(),
+                                   "--out",
+                                   out.string(),
+                                   "--domain",
+                                   std::to_string(domain),
+                                   "--no-progress"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  std::filesystem::create_directories(out.parent_path());
+  return run_command(argv, std::chrono::seconds(300), out.string() + ".log");
+}
+
 }  // namespace platoon::test

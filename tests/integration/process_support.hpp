@@ -26,6 +26,12 @@ std::vector<pid_t> find_processes(const std::vector<std::string>& needles);
 
 std::string read_file(const std::filesystem::path& file);
 
+// `platoon run SCENARIO --out OUT --domain D --no-progress EXTRA...` to the
+// end (300 s at most), its output in OUT.log.
+CommandResult platoon_run(const std::filesystem::path& scenario_file,
+                          const std::filesystem::path& out, int domain,
+                          const std::vector<std::string>& extra = {});
+
 // A fresh directory for one test, removed at destruction unless the test failed.
 class TempDir {
  public:

@@ -72,17 +72,9 @@ fs::path scenario(const std::string& name) {
   return kSourceDir / "scenarios" / (name + ".textproto");
 }
 
-CommandResult platoon_run(const fs::path& out, int domain, std::vector<std::string> extra = {}) {
-  std::vector<std::string> argv = {(kBinDir / "platoon").string(),
-                                   "run",
-                                   scenario("best").string(),
-                                   "--out",
-                                   out.string(),
-                                   "--domain",
-                                   std::to_string(domain),
-                                   "--no-progress"};
-  argv.insert(argv.end(), extra.begin(), extra.end());
-  return run_command(argv, 300s, out.string() + ".log");
+// The security runs all use the best case.
+CommandResult run_best(const fs::path& out, int domain, std::vector<std::string> extra = {}) {
+  return platoon_run(scenario("best"), out, domain, extra);
 }
 
 std::vector<std::string> probe(int domain, std::vector<std::string> identity,
@@ -140,10 +132,9 @@ class Listener {
 
 TEST(SecureRun, GivesTheTracesOfThePlainRun) {
   TempDir dir("secure-traces");
-  const CommandResult plain = platoon_run(dir.path() / "plain", 180);
+  const CommandResult plain = run_best(dir.path() / "plain", 180);
   ASSERT_EQ(plain.exit_code, 0) << plain.output;
-  const CommandResult secure =
-      platoon_run(dir.path() / "secure", 181, {"--secure", pki().string()});
+  const CommandResult secure = run_best(dir.path() / "secure", 181, {"--secure", pki().string()});
   ASSERT_EQ(secure.exit_code, 0) << secure.output;
   EXPECT_EQ(read_file(dir.path() / "secure" / "states.csv"),
             read_file(dir.path() / "plain" / "states.csv"));
@@ -164,13 +155,13 @@ TEST(SecureRun, APlainParticipantOnItsDomainReceivesNothing) {
   // Control: on a plain run the same plain listener hears everything.
   {
     Listener plain("plain-on-plain", 182, kPlain, dir.path());
-    const CommandResult r = platoon_run(dir.path() / "plain", 182);
+    const CommandResult r = run_best(dir.path() / "plain", 182);
     ASSERT_EQ(r.exit_code, 0) << r.output;
     for (const auto& [topic, n] : plain.stop()) EXPECT_GT(n, 0u) << topic;
   }
   Listener eavesdropper("plain-on-secure", 183, kPlain, dir.path());
   Listener monitor("analyzer-on-secure", 183, as("analyzer"), dir.path());
-  const CommandResult r = platoon_run(dir.path() / "secure", 183, {"--secure", pki().string()});
+  const CommandResult r = run_best(dir.path() / "secure", 183, {"--secure", pki().string()});
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const auto& [topic, n] : eavesdropper.stop()) EXPECT_EQ(n, 0u) << topic;
   // The authenticated monitor (read access to every topic) was on the same
@@ -331,7 +322,7 @@ TEST(SecureSetup, ABrokenPkiFailsAtSetupNamingTheFile) {
   expect_setup_error(with({(kBinDir / "can-gateway").string(), "--vehicle", "2"}), missing_cert,
                      "identity certificate: missing", dir.path() / "gateway.log");
   // platoon run checks every identity before it starts a process.
-  const CommandResult r = platoon_run(dir.path() / "out", 186, {"--secure", bad.string()});
+  const CommandResult r = run_best(dir.path() / "out", 186, {"--secure", bad.string()});
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(unsigned_permissions.string()), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir.path() / "out" / "logs")) << "children were started";
