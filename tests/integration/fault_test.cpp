@@ -12,6 +12,7 @@
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <thread>
 
 #include "../support/fault_table.hpp"
@@ -198,19 +199,42 @@ TEST(Faults, KilledAgentIsAbsentAfterOneSecondOthersContinueAndItRejoins) {
   const core::Scenario sc = core::load_scenario(scenario);
   ASSERT_FALSE(steps_of_2.empty());
   EXPECT_EQ(steps_of_2.back(), sc.steps() - 1) << "the rejoined agent ran to the end";
-  std::size_t gaps = 0;
-  for (std::size_t i = 1; i < steps_of_2.size(); ++i)
-    gaps += steps_of_2[i] != steps_of_2[i - 1] + 1;
-  EXPECT_EQ(gaps, 1u) << "one absence";
-  // Every vehicle at every step, but vehicle 2 while absent and, if it died
-  // between its Bsm and its state, the step it died in.
-  const std::uint64_t accounted = states.size() + count(s, "absent_steps");
-  EXPECT_LE(accounted, sc.steps() * 5u);
-  EXPECT_GE(accounted + 1, sc.steps() * 5u);
+  std::size_t gap_at = 0;  // index of the first row after the absence
+  for (std::size_t i = 1; i < steps_of_2.size(); ++i) {
+    if (steps_of_2[i] == steps_of_2[i - 1] + 1) continue;
+    EXPECT_EQ(gap_at, 0u) << "one absence, a second one at step " << steps_of_2[i];
+    gap_at = i;
+  }
+  ASSERT_GT(gap_at, 0u) << "vehicle 2's rows show no absence";
+  const std::uint32_t last_row_before = steps_of_2[gap_at - 1];
+  const std::uint32_t first_row_after = steps_of_2[gap_at];
+  // The steps the emulator decided without vehicle 2's Bsm: one run of them.
+  std::set<std::uint32_t> absent_steps;
+  for (const core::LinkRow& r : links) {
+    if (r.outcome == core::LinkOutcome::Absent) absent_steps.insert(r.step);
+  }
+  ASSERT_FALSE(absent_steps.empty());
+  const std::uint32_t first_absent = *absent_steps.begin();
+  const std::uint32_t last_absent = *absent_steps.rbegin();
+  EXPECT_EQ(absent_steps.size(), last_absent - first_absent + 1u) << "contiguous";
+  EXPECT_EQ(absent_steps.size(), count(s, "absent_steps"));
+  // Killed after its state for step j - 1: absent from j. Killed after Bsm(j)
+  // reached the emulator but before its state for j: step j was decided with
+  // it and has no row, absent from j + 1.
+  EXPECT_GE(first_absent, last_row_before + 1u);
+  EXPECT_LE(first_absent, last_row_before + 2u);
+  // The rejoin step is decided without its Bsm (absent) and its RxFrame
+  // resumes the agent, which steps it: absent and with a row.
+  EXPECT_EQ(first_row_after, last_absent) << "it resumes at the step the emulator names";
+  // So every vehicle has a row at every step but vehicle 2 while absent, plus
+  // the rejoin step, minus the step it may have died in.
+  const std::uint64_t died_between_bsm_and_state = first_absent - (last_row_before + 1u);
+  EXPECT_EQ(states.size() + count(s, "absent_steps"),
+            sc.steps() * 5u + 1u - died_between_bsm_and_state);
   const Spacing e = spacing_errors(states, sc.desired_gap_m, 2);
   std::cout << "absent " << count(s, "absent") << " BSMs over " << count(s, "absent_steps")
             << " steps; others' spacing error max " << e.max_m << " m, at the end " << e.last_m
-            << " m\n";
+            << " m; killed between Bsm and state: " << died_between_bsm_and_state << "\n";
   EXPECT_LT(e.max_m, 0.5 * sc.desired_gap_m) << "the others' spacing errors stay bounded";
   EXPECT_LT(e.last_m, 0.5) << "and settle";
 }
