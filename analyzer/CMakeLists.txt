@@ -10,6 +10,8 @@ add_library(platoon_analyzer STATIC
   src/mjls.cpp
   src/mixing.cpp
   src/second_moment.cpp
+  src/perron_arnoldi.cpp
+  src/memory.cpp
   src/structure.cpp
   src/platoon_model.cpp
   src/drop_variant.cpp

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "platoon/analyzer/memory.hpp"
 #include "platoon/analyzer/case_file.hpp"
 #include "platoon/analyzer/commands.hpp"
 #include "platoon/analyzer/emulator_validation.hpp"
@@ -37,6 +38,7 @@ struct CaseArgs {
   std::string file;
   bool no_decompose = false;
   bool no_lump = false;
+  bool every_block = false;
   std::string method = "auto";
 
   void add_to(CLI::App& command) {
@@ -44,6 +46,9 @@ struct CaseArgs {
     command.add_flag("--no-decompose", no_decompose,
                      "solve the whole operator instead of its triangular blocks");
     command.add_flag("--no-lump", no_lump, "do not merge links with identical chains");
+    command.add_flag("--every-block", every_block,
+                     "solve every block to its own certified radius (default: stop on a block "
+                     "once its radius is certified below another block's)");
     command.add_option("--method", method, "eigensolver: auto, dense or krylov")
         ->check(CLI::IsMember({"auto", "dense", "krylov"}));
   }
@@ -52,6 +57,7 @@ struct CaseArgs {
     MjlsCommandOptions o;
     o.decompose = !no_decompose;
     o.platoon.blocks.lump_identical_links = !no_lump;
+    o.platoon.prune_dominated_blocks = !every_block;
     o.platoon.solver.method = method == "dense"    ? SolverMethod::Dense
                               : method == "krylov" ? SolverMethod::Krylov
                                                    : SolverMethod::Automatic;
@@ -270,6 +276,7 @@ int run_validate(const ValidateArgs& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  platoon::analyzer::reuse_freed_memory();
   CLI::App app{"platoon analyzer: mean-square stability of the platoon MJLS (DESIGN.md s5)"};
   app.require_subcommand(1);
 

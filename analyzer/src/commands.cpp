@@ -28,7 +28,9 @@ json vector_json(const Eigen::VectorXd& v) {
 }
 
 // A verdict is certified when the Collatz-Wielandt bounds fall on one side of 1.
-bool certified(double rho, const Certificate& c) { return rho < 1.0 ? c.upper < 1.0 : c.lower >= 1.0; }
+bool certified(double rho, const Certificate& c) {
+  return rho < 1.0 ? c.upper < 1.0 : c.lower >= 1.0;
+}
 
 double platoon_modes(const PlatoonModel& model) {
   double modes = 1.0;
@@ -80,6 +82,9 @@ json block_json(const BlockResult& b) {
           {"modes", b.modes},
           {"n", b.n},
           {"rho", b.spectral.rho},
+          // Solved only until certified below another block (rho is then an
+          // estimate; certificate.upper is what holds).
+          {"dominated", b.spectral.dominated},
           {"R2", b.r2},
           {"method", b.spectral.method},
           {"certificate", certificate_json(b.spectral.certificate)}};
@@ -124,8 +129,8 @@ json platoon_report(const PlatoonModel& model, const MjlsCommandOptions& options
 
 json generic_report(const Mjls& system, const MjlsCommandOptions& options) {
   json report{{"kind", "generic"}, {"modes", system.modes()}, {"n", system.dim()}};
-  const auto blocks = options.decompose ? triangular_blocks(system.matrices)
-                                        : std::vector<std::vector<Index>>{};
+  const auto blocks =
+      options.decompose ? triangular_blocks(system.matrices) : std::vector<std::vector<Index>>{};
   if (blocks.size() > 1) {
     // Same chain, smaller state: structure.hpp, part (1)-(2) of the proof.
     double rho = 0.0;
@@ -135,15 +140,19 @@ json generic_report(const Mjls& system, const MjlsCommandOptions& options) {
     std::string methods;
     json block_reports = json::array();
     for (const auto& states : blocks) {
-      const SpectralResult r = second_moment_radius(diagonal_block(system, states), options.platoon.solver);
+      const SpectralResult r =
+          second_moment_radius(diagonal_block(system, states), options.platoon.solver);
       rho = std::max(rho, r.rho);
       c.lower = std::max(c.lower, r.certificate.lower);
       c.upper = std::max(c.upper, r.certificate.upper);
       c.residual = std::max(c.residual, r.certificate.residual);
       c.converged = c.converged && r.certificate.converged;
       c.operator_applications += r.certificate.operator_applications;
-      if (methods.find(r.method) == std::string::npos) methods += (methods.empty() ? "" : "/") + r.method;
-      block_reports.push_back({{"states", states}, {"rho", r.rho}, {"method", r.method},
+      if (methods.find(r.method) == std::string::npos)
+        methods += (methods.empty() ? "" : "/") + r.method;
+      block_reports.push_back({{"states", states},
+                               {"rho", r.rho},
+                               {"method", r.method},
                                {"certificate", certificate_json(r.certificate)}});
     }
     report["rho_S"] = rho;
@@ -161,9 +170,12 @@ json generic_report(const Mjls& system, const MjlsCommandOptions& options) {
   report["stable"] = report["rho_S"].get<double>() < 1.0;
   try {
     report["R2"] = bernoulli_r2(system);
-    if (static_cast<double>(system.modes()) <= kMaxPrintedModes) report["pi"] = vector_json(system.chain.stationary());
-    else report["pi"] = {{"modes", system.modes()},
-                         {"note", fmt::format("per-mode law not printed for more than {} modes", kMaxPrintedModes)}};
+    if (static_cast<double>(system.modes()) <= kMaxPrintedModes)
+      report["pi"] = vector_json(system.chain.stationary());
+    else
+      report["pi"] = {{"modes", system.modes()},
+                      {"note", fmt::format("per-mode law not printed for more than {} modes",
+                                           kMaxPrintedModes)}};
   } catch (const std::domain_error& e) {
     report["R2"] = nullptr;
     report["pi"] = nullptr;
@@ -183,19 +195,26 @@ json certificate_json(const Certificate& c) {
 }
 
 json mjls_report(const CaseSpec& spec, const MjlsCommandOptions& options) {
-  return std::visit(Overloaded{[&](const GenericCase& c) { return generic_report(c.system, options); },
-                               [&](const PlatoonCase& c) { return platoon_report(c.model, options); }},
-                    spec);
+  return std::visit(
+      Overloaded{[&](const GenericCase& c) { return generic_report(c.system, options); },
+                 [&](const PlatoonCase& c) { return platoon_report(c.model, options); }},
+      spec);
 }
 
 json drop_variant_report(const CaseSpec& spec, unsigned max_n0, const MjlsCommandOptions& options) {
   const DropVariantReport r = std::visit(
-      Overloaded{[&](const GenericCase& c) { return drop_variant(c.system, max_n0, options.platoon.solver); },
-                 [&](const PlatoonCase& c) { return drop_variant(c.model, max_n0, options.platoon); }},
+      Overloaded{
+          [&](const GenericCase& c) {
+            return drop_variant(c.system, max_n0, options.platoon.solver);
+          },
+          [&](const PlatoonCase& c) { return drop_variant(c.model, max_n0, options.platoon); }},
       spec);
   json search = json::array();
-  for (const auto& s : r.steps) search.push_back({{"n0", s.n0}, {"rho", s.rho}, {"per_step_rate", s.per_step_rate}});
-  const auto optional_number = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
+  for (const auto& s : r.steps)
+    search.push_back({{"n0", s.n0}, {"rho", s.rho}, {"per_step_rate", s.per_step_rate}});
+  const auto optional_number = [](const std::optional<double>& v) {
+    return v ? json(*v) : json(nullptr);
+  };
   json report{{"rho_S", r.rho_s},
               {"R2", r.r2},
               {"proposition_applies", r.proposition_applies},
@@ -210,26 +229,29 @@ json drop_variant_report(const CaseSpec& spec, unsigned max_n0, const MjlsComman
               {"definitions",
                {{"rho_variant", "rho(((P^n0)^T (x) I) D): the variant applies A every n0-th step"},
                 {"per_step_rate", "rho_variant^(1/n0): per-step decay factor of E|z|^2"},
-                {"slowdown_vs_original", "ln rho_S / ln per_step_rate: times more steps than the "
-                                         "original for the same decay (null if rho_S >= 1)"},
-                {"slowdown_vs_bernoulli", "ln R2 / ln per_step_rate: same against an i.i.d. "
-                                          "channel with the stationary law"}}}};
+                {"slowdown_vs_original",
+                 "ln rho_S / ln per_step_rate: times more steps than the "
+                 "original for the same decay (null if rho_S >= 1)"},
+                {"slowdown_vs_bernoulli",
+                 "ln R2 / ln per_step_rate: same against an i.i.d. "
+                 "channel with the stationary law"}}}};
   if (r.n0) {
     report["rho_variant"] = r.steps.back().rho;
     report["per_step_rate_variant"] = r.steps.back().per_step_rate;
   } else {
     report["rho_variant"] = nullptr;
     report["per_step_rate_variant"] = nullptr;
-    report["note"] = fmt::format("no n0 <= {} gives rho < 1{}", r.max_n0,
-                                 r.proposition_applies ? "; raise --max-n0"
-                                                       : " (R2 >= 1: Proposition 1 does not apply)");
+    report["note"] = fmt::format(
+        "no n0 <= {} gives rho < 1{}", r.max_n0,
+        r.proposition_applies ? "; raise --max-n0" : " (R2 >= 1: Proposition 1 does not apply)");
   }
   return report;
 }
 
 void write_sweep_csv(std::ostream& out, const std::vector<SweepPoint>& sweep) {
   out << "eps,rho_markov,r2\n";
-  for (const auto& p : sweep) out << fmt::format("{:.10g},{:.15g},{:.15g}\n", p.epsilon, p.rho_markov, p.r2);
+  for (const auto& p : sweep)
+    out << fmt::format("{:.10g},{:.15g},{:.15g}\n", p.epsilon, p.rho_markov, p.r2);
 }
 
 json crossings_json(const std::vector<Crossing>& crossings) {

@@ -11,10 +11,17 @@
 
 namespace platoon::analyzer::detail {
 
+// std::thread::hardware_concurrency() reads sysfs on every call (glibc's
+// get_nprocs), which cost more than the small blocks' work: ask once.
+inline unsigned cores() {
+  static const unsigned count = std::max(1U, std::thread::hardware_concurrency());
+  return count;
+}
+
 template <class Body>
 void parallel_for(Eigen::Index count, Eigen::Index min_per_thread, const Body& body) {
-  const auto cores = static_cast<Eigen::Index>(std::max(1U, std::thread::hardware_concurrency()));
-  const Eigen::Index chunks = std::clamp<Eigen::Index>(count / std::max<Eigen::Index>(1, min_per_thread), 1, cores);
+  const auto threads = static_cast<Eigen::Index>(cores());
+  const Eigen::Index chunks = std::clamp<Eigen::Index>(count / std::max<Eigen::Index>(1, min_per_thread), 1, threads);
   if (chunks == 1) {
     body(Eigen::Index{0}, count);
     return;
@@ -32,7 +39,7 @@ void parallel_for(Eigen::Index count, Eigen::Index min_per_thread, const Body& b
 template <class Task>
 void run_concurrently(std::size_t count, const Task& task) {
   const std::size_t workers =
-      std::min<std::size_t>(count, std::max(1U, std::thread::hardware_concurrency()));
+      std::min<std::size_t>(count, cores());
   std::atomic<std::size_t> next{0};
   std::exception_ptr failure;
   std::mutex failure_mutex;

@@ -25,25 +25,33 @@ Listens topology_edges(Topology topology, unsigned vehicles) {
   for (unsigned i = 1; i < vehicles; ++i) {
     listens[i][i - 1] = true;  // radar, in every topology
     switch (topology) {
-      case Topology::PF: break;
-      case Topology::PLF: listens[i][0] = true; break;
+      case Topology::PF:
+        break;
+      case Topology::PLF:
+        listens[i][0] = true;
+        break;
       case Topology::APLF:
         for (unsigned j = 0; j < i; ++j) listens[i][j] = true;
         break;
       case Topology::TPF:
         if (i >= 2) listens[i][i - 2] = true;
         break;
-      case Topology::BDL: listens[i][0] = true; [[fallthrough]];
+      case Topology::BDL:
+        listens[i][0] = true;
+        [[fallthrough]];
       case Topology::BD:
         if (i + 1 < vehicles) listens[i][i + 1] = true;
         break;
-      case Topology::Custom: throw std::invalid_argument("custom topology needs an adjacency");
+      case Topology::Custom:
+        throw std::invalid_argument("custom topology needs an adjacency");
     }
   }
   return listens;
 }
 
-std::uint64_t bit(std::size_t position) { return std::uint64_t{1} << position; }
+std::uint64_t bit(std::size_t position) {
+  return std::uint64_t{1} << position;
+}
 
 // The up/down pattern (bit r = link r up) of every mode of a chain of
 // independent links, visited in mode order. Used for the whole-platoon MJLS.
@@ -109,9 +117,9 @@ Eigen::MatrixXd up_count_chain(const Eigen::MatrixXd& p, unsigned copies) {
 // One digit of a block's mode: a single link, or a class of lumped links.
 struct BlockFactor {
   Eigen::MatrixXd tpm;
-  std::vector<int> up_count;   // links up in each state of the digit
-  Index receiver = 0;          // position of the receiver in the block
-  Index sender = -1;           // position of the sender in the block, -1 if outside
+  std::vector<int> up_count;  // links up in each state of the digit
+  Index receiver = 0;         // position of the receiver in the block
+  Index sender = -1;          // position of the sender in the block, -1 if outside
   std::vector<std::size_t> links;
 };
 
@@ -175,7 +183,8 @@ PlatoonBlock follower_block(const PlatoonModel& model, std::vector<unsigned> blo
   std::vector<int> count_radix(static_cast<std::size_t>(k), 1);
   std::vector<std::size_t> intra;
   for (std::size_t f = 0; f < factors.size(); ++f) {
-    count_radix[static_cast<std::size_t>(factors[f].receiver)] += static_cast<int>(factors[f].links.size());
+    count_radix[static_cast<std::size_t>(factors[f].receiver)] +=
+        static_cast<int>(factors[f].links.size());
     if (factors[f].sender >= 0) intra.push_back(f);
   }
   std::vector<Index> states;
@@ -191,7 +200,8 @@ PlatoonBlock follower_block(const PlatoonModel& model, std::vector<unsigned> blo
     for (std::size_t a = 0; a < count.size(); ++a)
       key = key * static_cast<std::uint64_t>(count_radix[a]) + static_cast<std::uint64_t>(count[a]);
     for (const std::size_t f : intra)
-      key = key * 2 + static_cast<std::uint64_t>(factors[f].up_count[static_cast<std::size_t>(digit[f])]);
+      key = key * 2 +
+            static_cast<std::uint64_t>(factors[f].up_count[static_cast<std::size_t>(digit[f])]);
     return key;
   };
   const auto grounded_block_now = [&] {
@@ -245,13 +255,17 @@ PlatoonBlock follower_block(const PlatoonModel& model, std::vector<unsigned> blo
 
 PlatoonBlock leader_block(const PlatoonModel& model) {
   // The leader has no inputs: its row of L is zero in every mode.
-  std::vector<Eigen::MatrixXd> matrices{closed_loop_matrix(Eigen::MatrixXd::Zero(1, 1), model.gains)};
-  return PlatoonBlock{{0U}, {}, 1.0, Mjls{std::move(matrices), {0U}, ModeChain::independent({})},
+  std::vector<Eigen::MatrixXd> matrices{
+      closed_loop_matrix(Eigen::MatrixXd::Zero(1, 1), model.gains)};
+  return PlatoonBlock{{0U},
+                      {},
+                      1.0,
+                      Mjls{std::move(matrices), {0U}, ModeChain::independent({})},
                       Eigen::VectorXd::Ones(1)};
 }
 
 void append_method(std::string& methods, const std::string& method) {
-  if (methods.find(method) != std::string::npos) return;
+  if (("/" + methods + "/").find("/" + method + "/") != std::string::npos) return;
   if (!methods.empty()) methods += "/";
   methods += method;
 }
@@ -259,21 +273,28 @@ void append_method(std::string& methods, const std::string& method) {
 }  // namespace
 
 std::optional<Topology> topology_from_string(std::string_view name) {
-  for (const Topology t : {Topology::PF, Topology::PLF, Topology::APLF, Topology::TPF,
-                           Topology::BD, Topology::BDL, Topology::Custom})
+  for (const Topology t : {Topology::PF, Topology::PLF, Topology::APLF, Topology::TPF, Topology::BD,
+                           Topology::BDL, Topology::Custom})
     if (name == to_string(t)) return t;
   return std::nullopt;
 }
 
 const char* to_string(Topology topology) {
   switch (topology) {
-    case Topology::PF: return "PF";
-    case Topology::PLF: return "PLF";
-    case Topology::APLF: return "APLF";
-    case Topology::TPF: return "TPF";
-    case Topology::BD: return "BD";
-    case Topology::BDL: return "BDL";
-    case Topology::Custom: return "custom";
+    case Topology::PF:
+      return "PF";
+    case Topology::PLF:
+      return "PLF";
+    case Topology::APLF:
+      return "APLF";
+    case Topology::TPF:
+      return "TPF";
+    case Topology::BD:
+      return "BD";
+    case Topology::BDL:
+      return "BDL";
+    case Topology::Custom:
+      return "custom";
   }
   return "?";
 }
@@ -359,13 +380,15 @@ Mjls full_platoon_mjls(const PlatoonModel& model, unsigned chain_power) {
       for (std::size_t r = 0; r < m; ++r) up[r] = (pattern >> r) & 1U;
       const Eigen::MatrixXd l = model.graph.laplacian(up);
       const Index followers = l.rows() - 1;
-      matrices.push_back(model.dynamics == Dynamics::Error
-                             ? closed_loop_matrix(l.bottomRightCorner(followers, followers), model.gains)
-                             : closed_loop_matrix(l, model.gains));
+      matrices.push_back(
+          model.dynamics == Dynamics::Error
+              ? closed_loop_matrix(l.bottomRightCorner(followers, followers), model.gains)
+              : closed_loop_matrix(l, model.gains));
     }
     matrix_of_mode[static_cast<std::size_t>(mode)] = it->second;
   });
-  return Mjls{std::move(matrices), std::move(matrix_of_mode), chain_of(std::move(tpms), chain_power)};
+  return Mjls{std::move(matrices), std::move(matrix_of_mode),
+              chain_of(std::move(tpms), chain_power)};
 }
 
 std::vector<PlatoonBlock> platoon_blocks(const PlatoonModel& model, const BlockOptions& options) {
@@ -390,38 +413,75 @@ std::vector<PlatoonBlock> platoon_blocks(const PlatoonModel& model, const BlockO
 PlatoonAnalysis analyze_platoon(const PlatoonModel& model, const PlatoonOptions& options) {
   const std::vector<PlatoonBlock> blocks = platoon_blocks(model, options.blocks);
   std::vector<std::optional<BlockResult>> results(blocks.size());
-  const auto solve = [&](std::size_t b) {
+  const auto solve = [&](std::size_t b, const SolverOptions& solver) {
     const PlatoonBlock& block = blocks[b];
-    results[b] = BlockResult{block.vehicles, block.links, block.link_modes, block.system.modes(),
-                             block.system.dim(), second_moment_radius(block.system, options.solver),
-                             bernoulli_r2(block.system.matrices,
-                                          matrix_weights(block.system, block.mode_law))};
+    results[b] = BlockResult{
+        block.vehicles,
+        block.links,
+        block.link_modes,
+        block.system.modes(),
+        block.system.dim(),
+        second_moment_radius(block.system, solver),
+        bernoulli_r2(block.system.matrices, matrix_weights(block.system, block.mode_law))};
   };
-  if (options.concurrent_blocks) {
+  const auto size = [&](std::size_t b) {
+    return blocks[b].system.modes() * blocks[b].system.dim();
+  };
+  std::vector<std::size_t> order(blocks.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  if (options.prune_dominated_blocks) {
+    // Blocks the solver treats densely are cheap and exact: all of them first
+    // (concurrently). Then the Krylov blocks, smallest first and one after the
+    // other, each told the best lower bound so far: the cheap blocks set the
+    // bar the expensive ones must clear (often the radar-only floor of
+    // follower 1, DESIGN.md s5), and the bars, hence the results, do not
+    // depend on timing. (Two Krylov blocks at a time with a fixed lag was
+    // measured slower on 2 cores: 20.9 s against 12.4 s, bench/mjls.)
+    const auto dense = [&](std::size_t b) {
+      const Mjls& system = blocks[b].system;
+      return options.solver.method == SolverMethod::Dense ||
+             (options.solver.method == SolverMethod::Automatic &&
+              system.modes() * packed_size(system.dim()) <= options.solver.dense_limit);
+    };
+    const auto first_krylov = std::stable_partition(order.begin(), order.end(), dense);
+    std::stable_sort(first_krylov, order.end(),
+                     [&](std::size_t a, std::size_t b) { return size(a) < size(b); });
+    const auto cheap = static_cast<std::size_t>(first_krylov - order.begin());
+    const auto solve_cheap = [&](std::size_t k) { solve(order[k], options.solver); };
+    if (options.concurrent_blocks)
+      detail::run_concurrently(cheap, solve_cheap);
+    else
+      for (std::size_t k = 0; k < cheap; ++k) solve_cheap(k);
+    SolverOptions solver = options.solver;
+    for (std::size_t k = 0; k < order.size(); ++k) {
+      if (k >= cheap) solve(order[k], solver);
+      solver.dominated_below =
+          std::max(solver.dominated_below, results[order[k]]->spectral.certificate.lower);
+    }
+  } else if (options.concurrent_blocks) {
     // Largest first, so the big block does not start last.
-    std::vector<std::size_t> order(blocks.size());
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return blocks[a].system.modes() * blocks[a].system.dim() >
-             blocks[b].system.modes() * blocks[b].system.dim();
-    });
-    detail::run_concurrently(order.size(), [&](std::size_t k) { solve(order[k]); });
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return size(a) > size(b); });
+    detail::run_concurrently(order.size(), [&](std::size_t k) { solve(order[k], options.solver); });
   } else {
-    for (std::size_t b = 0; b < blocks.size(); ++b) solve(b);
+    for (const std::size_t b : order) solve(b, options.solver);
   }
 
   PlatoonAnalysis analysis{0.0, 0.0, "", {}, {}};
   analysis.certificate.converged = true;
   std::string methods;
   for (auto& r : results) {
-    analysis.rho_s = std::max(analysis.rho_s, r->spectral.rho);
+    // A dominated block's radius is below another's, so only its (certified)
+    // bounds enter; its estimate and residual say nothing about rho(S).
+    const bool dominated = r->spectral.dominated;
+    if (!dominated) analysis.rho_s = std::max(analysis.rho_s, r->spectral.rho);
     analysis.r2 = std::max(analysis.r2, r->r2);
     Certificate& c = analysis.certificate;
     c.lower = std::max(c.lower, r->spectral.certificate.lower);
     c.upper = analysis.blocks.empty() ? r->spectral.certificate.upper
                                       : std::max(c.upper, r->spectral.certificate.upper);
-    c.residual = std::max(c.residual, r->spectral.certificate.residual);
-    c.converged = c.converged && r->spectral.certificate.converged;
+    if (!dominated) c.residual = std::max(c.residual, r->spectral.certificate.residual);
+    c.converged = c.converged && (dominated || r->spectral.certificate.converged);
     c.operator_applications += r->spectral.certificate.operator_applications;
     append_method(methods, r->spectral.method);
     analysis.blocks.push_back(std::move(*r));

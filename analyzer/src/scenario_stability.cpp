@@ -106,6 +106,9 @@ const char* chain_name(IpgChainKind kind) {
 
 json sweep_json(const core::Scenario& s, const StabilityOptions& options) {
   json rows = json::array();
+  // rho_link_driven below needs every block's own radius, not just rho_S.
+  PlatoonOptions every_block = options.mjls.platoon;
+  every_block.prune_dominated_blocks = false;
   for (const char* density : {"low", "medium", "high"})
     for (const bool cc : {false, true}) {
       const auto file =
@@ -114,7 +117,7 @@ json sweep_json(const core::Scenario& s, const StabilityOptions& options) {
       const core::ChannelModel channel = core::IpgMarkovModel{profile};
       for (double gap = 25.0; gap <= 175.0; gap += 25.0) {
         const PlatoonModel m = platoon_of(s, channel, gap, options.sweep_chain, options);
-        const PlatoonAnalysis a = analyze_platoon(m, options.mjls.platoon);
+        const PlatoonAnalysis a = analyze_platoon(m, every_block);
         // Largest radius among the blocks the channel drives: rho_S itself
         // can sit on the radar-only floor of follower 1 (DESIGN.md s5).
         double driven = 0.0;

@@ -12,11 +12,13 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <mutex>
 #include <stdexcept>
 #include <type_traits>
 
 #include "mixing.hpp"
 #include "parallel.hpp"
+#include "perron_arnoldi.hpp"
 
 namespace platoon::analyzer {
 
@@ -31,14 +33,22 @@ using Mat = Eigen::Matrix<double, N, N>;
 template <class F>
 decltype(auto) with_static_dim(Index n, F&& f) {
   switch (n) {
-    case 1: return f(std::integral_constant<int, 1>{});
-    case 2: return f(std::integral_constant<int, 2>{});
-    case 3: return f(std::integral_constant<int, 3>{});
-    case 4: return f(std::integral_constant<int, 4>{});
-    case 6: return f(std::integral_constant<int, 6>{});
-    case 8: return f(std::integral_constant<int, 8>{});
-    case 10: return f(std::integral_constant<int, 10>{});
-    default: return f(std::integral_constant<int, Eigen::Dynamic>{});
+    case 1:
+      return f(std::integral_constant<int, 1>{});
+    case 2:
+      return f(std::integral_constant<int, 2>{});
+    case 3:
+      return f(std::integral_constant<int, 3>{});
+    case 4:
+      return f(std::integral_constant<int, 4>{});
+    case 6:
+      return f(std::integral_constant<int, 6>{});
+    case 8:
+      return f(std::integral_constant<int, 8>{});
+    case 10:
+      return f(std::integral_constant<int, 10>{});
+    default:
+      return f(std::integral_constant<int, Eigen::Dynamic>{});
   }
 }
 
@@ -112,6 +122,24 @@ Bounds eigen_range(const Mat<N>& x) {
 
 template <int N>
 bool generalized_eigen_range(const Mat<N>& x, const Mat<N>& y, Bounds& out) {
+  if constexpr (N == 2) {
+    // The same Cholesky route written out: Eigen's LLT solves with matrix
+    // right-hand sides through its blocked kernel even at 2 x 2, and this
+    // runs once per mode, millions of times per bound.
+    if (!(x(0, 0) > 0.0)) return false;
+    const double l00 = std::sqrt(x(0, 0)), l10 = x(1, 0) / l00;
+    const double pivot = x(1, 1) - l10 * l10;
+    if (!(pivot > 0.0)) return false;
+    const double l11 = std::sqrt(pivot);
+    const double z00 = y(0, 0) / l00, z01 = y(0, 1) / l00;  // Z = L^-1 Y
+    const double z10 = (y(1, 0) - l10 * z00) / l11, z11 = (y(1, 1) - l10 * z01) / l11;
+    const double c00 = z00 / l00, c01 = (z01 - l10 * c00) / l11;  // C = Z L^-T
+    const double c10 = z10 / l00, c11 = (z11 - l10 * c10) / l11;
+    Mat<2> c;
+    c << c00, 0.5 * (c01 + c10), 0.5 * (c01 + c10), c11;
+    out = eigen_range<2>(c);
+    return true;
+  }
   const Eigen::LLT<Mat<N>> chol(x);
   if (chol.info() != Eigen::Success) return false;
   Mat<N> c = chol.matrixL().solve(y);
@@ -121,38 +149,55 @@ bool generalized_eigen_range(const Mat<N>& x, const Mat<N>& y, Bounds& out) {
 }
 
 // Per-mode extreme eigenvalues of a packed tuple.
+// Modes per thread of the per-mode passes below.
+constexpr Index kModesPerThread = Index{1} << 14;
+
 template <int N>
 void block_eigen_ranges(const double* x, Index n, Index modes, std::vector<Bounds>& out) {
   const Index s = packed_size(n);
-  Mat<N> xm;
-  make_square<N>(xm, n);
   out.resize(static_cast<std::size_t>(modes));
-  for (Index i = 0; i < modes; ++i) {
-    unpack<N>(x + i * s, n, xm);
-    out[static_cast<std::size_t>(i)] = eigen_range<N>(xm);
-  }
+  detail::parallel_for(modes, kModesPerThread, [&](Index begin, Index end) {
+    Mat<N> xm;
+    make_square<N>(xm, n);
+    for (Index i = begin; i < end; ++i) {
+      unpack<N>(x + i * s, n, xm);
+      out[static_cast<std::size_t>(i)] = eigen_range<N>(xm);
+    }
+  });
 }
 
 // min over the kept modes of lambda_min and max of lambda_max of the pencils
 // (Y_j, X_j); a kept mode whose X_j is not positive definite makes the
-// bounds trivial.
+// bounds trivial. Min and max do not depend on the order, so neither does
+// the result on the number of threads.
 template <int N>
 Bounds pencil_bounds(const double* x, const double* y, Index n, Index modes,
                      const std::vector<char>& kept) {
   const Index s = packed_size(n);
-  Mat<N> xm, ym;
-  make_square<N>(xm, n);
-  make_square<N>(ym, n);
+  std::mutex merge;
   Bounds b{std::numeric_limits<double>::infinity(), 0.0};
-  for (Index i = 0; i < modes; ++i) {
-    if (!kept[static_cast<std::size_t>(i)]) continue;
-    unpack<N>(x + i * s, n, xm);
-    unpack<N>(y + i * s, n, ym);
-    Bounds mode{};
-    if (!generalized_eigen_range<N>(xm, ym, mode)) return {0.0, std::numeric_limits<double>::infinity()};
-    b.lower = std::min(b.lower, mode.lower);
-    b.upper = std::max(b.upper, mode.upper);
-  }
+  bool definite = true;
+  detail::parallel_for(modes, kModesPerThread, [&](Index begin, Index end) {
+    Mat<N> xm, ym;
+    make_square<N>(xm, n);
+    make_square<N>(ym, n);
+    Bounds part{std::numeric_limits<double>::infinity(), 0.0};
+    bool part_definite = true;
+    for (Index i = begin; i < end && part_definite; ++i) {
+      if (!kept[static_cast<std::size_t>(i)]) continue;
+      unpack<N>(x + i * s, n, xm);
+      unpack<N>(y + i * s, n, ym);
+      Bounds mode{};
+      part_definite = generalized_eigen_range<N>(xm, ym, mode);
+      part.lower = std::min(part.lower, mode.lower);
+      part.upper = std::max(part.upper, mode.upper);
+    }
+    const std::lock_guard lock(merge);
+    definite = definite && part_definite;
+    b.lower = std::min(b.lower, part.lower);
+    b.upper = std::max(b.upper, part.upper);
+  });
+  if (!definite) return {0.0, std::numeric_limits<double>::infinity()};
   return b;
 }
 
@@ -285,7 +330,17 @@ void SecondMomentOperator::perform_op(const double* x_in, double* y_out) const {
   }
 }
 
-Bounds collatz_wielandt_bounds(const SecondMomentOperator& op, Eigen::VectorXd tuple) {
+namespace {
+
+enum class Wanted { Lower = 1, Upper = 2, Both = 3 };
+
+bool wants(Wanted w, Wanted bound) {
+  return (static_cast<int>(w) & static_cast<int>(bound)) != 0;
+}
+
+// The bounds asked for, each at the cost of one application; the one not
+// asked for is returned trivial (0 or infinity).
+Bounds collatz_wielandt(const SecondMomentOperator& op, Eigen::VectorXd tuple, Wanted wanted) {
   const Mjls& system = op.system();
   const Index n = system.dim();
   const Index modes = system.modes();
@@ -303,30 +358,47 @@ Bounds collatz_wielandt_bounds(const SecondMomentOperator& op, Eigen::VectorXd t
     }
     const Eigen::VectorXd eye = identity_tuple(n, 1);
     std::vector<char> all(static_cast<std::size_t>(modes), 1), clearly_positive(all.size(), 0);
-    Eigen::VectorXd lower_tuple = tuple, upper_tuple = tuple;
+    bool any_positive = false;
     for (Index i = 0; i < modes; ++i) {
       const Bounds& b = spread[static_cast<std::size_t>(i)];
       const bool positive = b.lower > 1e-10 * b.upper && b.upper > 1e-14 * largest;
       clearly_positive[static_cast<std::size_t>(i)] = positive ? 1 : 0;
+      any_positive = any_positive || positive;
+    }
+    // Each bound edits its own copy of the tuple; with one bound wanted, the
+    // tuple itself (these are 10^7 doubles on large platoons).
+    Eigen::VectorXd image(tuple.size());
+    double upper = std::numeric_limits<double>::infinity();
+    if (wants(wanted, Wanted::Upper)) {
+      Eigen::VectorXd copy;
+      Eigen::VectorXd& x = wants(wanted, Wanted::Lower) ? (copy = tuple) : tuple;
+      // Upper bound: T(X) <= beta X needs X positive definite everywhere, so
+      // the modes that are not clearly so are shifted into the interior.
+      for (Index i = 0; i < modes; ++i)
+        if (!clearly_positive[static_cast<std::size_t>(i)])
+          x.segment(i * s, s) +=
+              (std::max(0.0, -spread[static_cast<std::size_t>(i)].lower) + 1e-12 * largest) * eye;
+      op.perform_op(x.data(), image.data());
+      upper = pencil_bounds<N>(x.data(), image.data(), n, modes, all).upper;
+    }
+    double lower = 0.0;
+    if (wants(wanted, Wanted::Lower) && any_positive) {
       // Lower bound: T(X) >= alpha X only needs X PSD and nonzero, so modes
       // that are numerically zero or singular are dropped (set to 0): they
       // impose nothing, and dropping mass only lowers T(X).
-      if (!positive) lower_tuple.segment(i * s, s).setZero();
-      // Upper bound: T(X) <= beta X needs X positive definite everywhere, so
-      // those modes are shifted into the interior of the cone instead.
-      if (!positive)
-        upper_tuple.segment(i * s, s) += (std::max(0.0, -b.lower) + 1e-12 * largest) * eye;
-    }
-    Eigen::VectorXd image(tuple.size());
-    op.perform_op(upper_tuple.data(), image.data());
-    const double upper = pencil_bounds<N>(upper_tuple.data(), image.data(), n, modes, all).upper;
-    double lower = 0.0;
-    if (std::find(clearly_positive.begin(), clearly_positive.end(), 1) != clearly_positive.end()) {
-      op.perform_op(lower_tuple.data(), image.data());
-      lower = pencil_bounds<N>(lower_tuple.data(), image.data(), n, modes, clearly_positive).lower;
+      for (Index i = 0; i < modes; ++i)
+        if (!clearly_positive[static_cast<std::size_t>(i)]) tuple.segment(i * s, s).setZero();
+      op.perform_op(tuple.data(), image.data());
+      lower = pencil_bounds<N>(tuple.data(), image.data(), n, modes, clearly_positive).lower;
     }
     return Bounds{lower, upper};
   });
+}
+
+}  // namespace
+
+Bounds collatz_wielandt_bounds(const SecondMomentOperator& op, Eigen::VectorXd tuple) {
+  return collatz_wielandt(op, std::move(tuple), Wanted::Both);
 }
 
 SpectralResult second_moment_radius_dense(const Mjls& system) {
@@ -338,8 +410,10 @@ SpectralResult second_moment_radius_dense(const Mjls& system) {
   result.certificate.converged = eig.info() == Eigen::Success;
   result.certificate.operator_applications = m.cols();
   const Index k = perron_index(values);
-  if (k >= 0) certify(op, eig.eigenvectors().col(k).real(), result.rho, result.certificate);
-  else result.certificate.residual = std::numeric_limits<double>::quiet_NaN();
+  if (k >= 0)
+    certify(op, eig.eigenvectors().col(k).real(), result.rho, result.certificate);
+  else
+    result.certificate.residual = std::numeric_limits<double>::quiet_NaN();
   return result;
 }
 
@@ -361,14 +435,65 @@ SpectralResult run_arnoldi(SecondMomentOperator& op, const Eigen::VectorXd& star
   // eigenvalues of (nearly) the same modulus that crowd the spectral circle
   // (complex poles, near-periodic link chains) have smaller real parts, so
   // they do not compete with it.
-  solver.compute(Spectra::SortRule::LargestReal, restarts, options.tolerance, Spectra::SortRule::LargestMagn);
+  solver.compute(Spectra::SortRule::LargestReal, restarts, options.tolerance,
+                 Spectra::SortRule::LargestMagn);
   const Eigen::VectorXcd values = solver.eigenvalues();  // converged ones only
   SpectralResult result{0.0, "krylov", {}};
-  result.certificate.converged = solver.info() == Spectra::CompInfo::Successful && values.size() > 0;
+  result.certificate.converged =
+      solver.info() == Spectra::CompInfo::Successful && values.size() > 0;
   if (values.size() == 0) return result;
   result.rho = values.cwiseAbs().maxCoeff();
   if (const Index k = perron_index(values); k >= 0)
     certify(op, solver.eigenvectors(k + 1).col(k).real(), result.rho, result.certificate);
+  return result;
+}
+
+// The same question by the restarted Arnoldi of perron_arnoldi.hpp. A
+// converged Ritz tuple can still bound loosely: its error is small in norm
+// but relative to each mode, and modes of little mass carry it. Polishing
+// from that tuple at a tighter tolerance, on a few cycles, fixes them; the
+// bounds are valid at any tuple, so a polish that stops short still counts.
+SpectralResult run_restarted_arnoldi(const SecondMomentOperator& op, const Eigen::VectorXd& start,
+                                     Index basis, Index restarts, const SolverOptions& options) {
+  constexpr int kPolishRounds = 2;
+  constexpr Index kPolishRestarts = 4;
+  // Dominance: a Ritz value below the bar is worth one application to see
+  // whether the upper bound at its tuple already settles the question; the
+  // lower bound is computed (one more) only when it does, for the report.
+  Bounds dominating{0.0, std::numeric_limits<double>::infinity()};
+  const detail::CycleCheck dominated = [&](double value, const Eigen::VectorXd& vector) {
+    if (!(value < options.dominated_below)) return false;
+    dominating.upper = collatz_wielandt(op, vector, Wanted::Upper).upper;
+    if (!(dominating.upper < options.dominated_below)) return false;
+    dominating.lower = collatz_wielandt(op, vector, Wanted::Lower).lower;
+    return true;
+  };
+  detail::RitzPair ritz =
+      detail::rightmost_ritz_pair(op, start, basis, restarts, options.tolerance,
+                                  options.dominated_below > 0.0 ? dominated : detail::CycleCheck{});
+  SpectralResult result{std::abs(ritz.value), "krylov", {}};
+  if (ritz.stopped) {
+    result.dominated = true;
+    result.method = "krylov (dominated)";
+    result.certificate.lower = std::max(0.0, dominating.lower);
+    result.certificate.upper = dominating.upper;
+    return result;
+  }
+  result.certificate.converged = ritz.converged;
+  if (!ritz.converged || !(ritz.value > 0.0)) return result;
+  certify(op, ritz.vector, result.rho, result.certificate);
+  double tolerance = options.tolerance;
+  for (int round = 0; round < kPolishRounds && !tight(result, options.certificate_gap); ++round) {
+    tolerance = std::max(tolerance * 1e-2, 1e-15);
+    ritz = detail::rightmost_ritz_pair(op, ritz.vector, basis, kPolishRestarts, tolerance);
+    if (!(ritz.value > 0.0)) break;
+    SpectralResult polished{ritz.value, "krylov", {}};
+    polished.certificate.converged = true;  // the first round did
+    certify(op, ritz.vector, polished.rho, polished.certificate);
+    if (polished.certificate.upper - polished.certificate.lower <
+        result.certificate.upper - result.certificate.lower)
+      result = polished;
+  }
   return result;
 }
 
@@ -382,13 +507,15 @@ SpectralResult second_moment_radius_krylov(const Mjls& system, const SolverOptio
   // cone, so its component along the Perron tuple is nonzero (the dual Perron
   // tuple is PSD and nonzero).
   const Eigen::VectorXd start = identity_tuple(system.dim(), system.modes());
-  const auto affordable = std::max<Index>(
-      4, static_cast<Index>(options.memory_budget_bytes / (sizeof(double) * static_cast<std::size_t>(dim))));
-  // Cheapest first: one wanted eigenvalue on a small basis, with a small
-  // restart budget. The Collatz-Wielandt bounds at the returned tuple then
-  // say whether that Ritz value is the Perron root; if they do not bracket it
-  // tightly, or it did not converge (a spectrum crowded near rho), ask for
-  // several eigenvalues on a larger basis.
+  const auto affordable =
+      std::max<Index>(4, static_cast<Index>(options.memory_budget_bytes /
+                                            (sizeof(double) * static_cast<std::size_t>(dim))));
+  // Cheapest first: the rightmost eigenvalue alone on a small basis, with a
+  // small restart budget (restarted Arnoldi of our own, lean on huge tuples).
+  // The Collatz-Wielandt bounds at the returned tuple then say whether that
+  // Ritz value is the Perron root; if they do not bracket it tightly, or it
+  // did not converge (a spectrum crowded near rho), ask Spectra for several
+  // eigenvalues on a larger basis.
   const Index attempts[][3] = {{1, options.quick_basis, options.quick_restarts},
                                {options.eigenvalues, options.basis, options.max_restarts},
                                {2 * options.eigenvalues, 2 * options.basis, options.max_restarts}};
@@ -397,20 +524,23 @@ SpectralResult second_moment_radius_krylov(const Mjls& system, const SolverOptio
   bool have_best = false;
   for (const auto& attempt : attempts) {
     const Index nev = std::clamp<Index>(attempt[0], 1, dim - 2);
-    const Index ncv = std::clamp<Index>(std::min(attempt[1], affordable), nev + 2, dim);
-    SpectralResult r = run_arnoldi(op, start, nev, ncv, attempt[2], options);
+    // The restarted Arnoldi keeps basis + 1 tuples, Spectra's ncv.
+    const Index ncv = std::clamp<Index>(std::min(attempt[1], affordable - 1), nev + 2, dim);
+    SpectralResult r = &attempt == &attempts[0]
+                           ? run_restarted_arnoldi(op, start, ncv, attempt[2], options)
+                           : run_arnoldi(op, start, nev, ncv, attempt[2], options);
     applications = op.applications();
     if (!have_best || (r.certificate.converged && !tight(best, options.certificate_gap))) {
       best = r;
       have_best = true;
     }
-    if (tight(r, options.certificate_gap)) {
+    if (tight(r, options.certificate_gap) || r.dominated) {
       best = r;
       break;
     }
   }
   best.certificate.operator_applications = applications;
-  if (!tight(best, options.certificate_gap) && !best.certificate.converged &&
+  if (!best.dominated && !tight(best, options.certificate_gap) && !best.certificate.converged &&
       dim <= options.dense_fallback_limit) {
     SpectralResult dense = second_moment_radius_dense(system);
     dense.method = "dense (krylov did not converge)";

@@ -12,9 +12,11 @@
 #include <benchmark/benchmark.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
+#include "platoon/analyzer/memory.hpp"
 #include "platoon/analyzer/platoon_model.hpp"
 #include "platoon/analyzer/second_moment.hpp"
 
@@ -39,7 +41,8 @@ LinkChain link_at_distance(double metres) {
   if (metres <= distance[0]) p_up = pdr[0];
   for (int k = 0; k + 1 < 6; ++k)
     if (metres >= distance[k] && metres <= distance[k + 1])
-      p_up = pdr[k] + (pdr[k + 1] - pdr[k]) * (metres - distance[k]) / (distance[k + 1] - distance[k]);
+      p_up =
+          pdr[k] + (pdr[k + 1] - pdr[k]) * (metres - distance[k]) / (distance[k + 1] - distance[k]);
   const double correlation = 0.6;  // p_uu - p_du
   const double p_du = p_up * (1.0 - correlation);
   const double p_uu = p_du + correlation;
@@ -57,7 +60,8 @@ double nearest_table_distance(double metres) {
 
 enum class LinkSet { DistanceClasses, AllDistinct };
 
-PlatoonModel aplf(unsigned vehicles, LinkSet set, ControlGains gains, Dynamics dynamics = Dynamics::Error) {
+PlatoonModel aplf(unsigned vehicles, LinkSet set, ControlGains gains,
+                  Dynamics dynamics = Dynamics::Error) {
   CommGraph graph = CommGraph::from_topology(Topology::APLF, vehicles);
   std::vector<LinkChain> links;
   const double gap_m = 25.0;
@@ -65,12 +69,13 @@ PlatoonModel aplf(unsigned vehicles, LinkSet set, ControlGains gains, Dynamics d
     const double metres = gap_m * (l.receiver - l.sender);
     // AllDistinct: every sender distance its own chain, so no two links into
     // a follower share a chain and nothing can be lumped (2^22 modes).
-    links.push_back(link_at_distance(set == LinkSet::AllDistinct ? metres : nearest_table_distance(metres)));
+    links.push_back(
+        link_at_distance(set == LinkSet::AllDistinct ? metres : nearest_table_distance(metres)));
   }
   return PlatoonModel{std::move(graph), gains, std::move(links), dynamics};
 }
 
-constexpr ControlGains kPaperGains{0.5, 1.0, 0.1};  // DESIGN.md s5 radar floor case
+constexpr ControlGains kPaperGains{0.5, 1.0, 0.1};   // DESIGN.md s5 radar floor case
 constexpr ControlGains kStiffGains{40.0, 4.0, 0.1};  // links matter
 
 // Keeps the computation alive without handing the result itself to
@@ -96,9 +101,12 @@ void BM_Aplf5(benchmark::State& state, ControlGains gains, Dynamics dynamics) {
   }
   report(state, a.rho_s, a.certificate);
 }
-BENCHMARK_CAPTURE(BM_Aplf5, err_paper_gains, kPaperGains, Dynamics::Error)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Aplf5, err_stiff_gains, kStiffGains, Dynamics::Error)->Unit(benchmark::kMicrosecond);
-BENCHMARK_CAPTURE(BM_Aplf5, abs_stiff_gains, kStiffGains, Dynamics::Absolute)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Aplf5, err_paper_gains, kPaperGains, Dynamics::Error)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Aplf5, err_stiff_gains, kStiffGains, Dynamics::Error)
+    ->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Aplf5, abs_stiff_gains, kStiffGains, Dynamics::Absolute)
+    ->Unit(benchmark::kMicrosecond);
 
 // The same N = 5 case through the whole 64-mode operator (no decomposition).
 void BM_Aplf5WholeOperator(benchmark::State& state) {
@@ -142,8 +150,8 @@ void BM_General2p15(benchmark::State& state) {
 }
 BENCHMARK(BM_General2p15)->Unit(benchmark::kSecond)->Iterations(1);
 
-void BM_Aplf24(benchmark::State& state, LinkSet set) {
-  const PlatoonModel m = aplf(24, set, kPaperGains);
+void BM_Aplf24(benchmark::State& state, LinkSet set, ControlGains gains) {
+  const PlatoonModel m = aplf(24, set, gains);
   PlatoonAnalysis a{};
   for (auto _ : state) {
     a = analyze_platoon(m);
@@ -151,9 +159,38 @@ void BM_Aplf24(benchmark::State& state, LinkSet set) {
   }
   report(state, a.rho_s, a.certificate);
   state.counters["last_block_modes"] = static_cast<double>(a.blocks.back().modes);
+  state.counters["dominated_blocks"] = static_cast<double>(std::count_if(
+      a.blocks.begin(), a.blocks.end(), [](const auto& b) { return b.spectral.dominated; }));
 }
-BENCHMARK_CAPTURE(BM_Aplf24, distance_classes, LinkSet::DistanceClasses)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Aplf24, all_links_distinct, LinkSet::AllDistinct)
+BENCHMARK_CAPTURE(BM_Aplf24, distance_classes, LinkSet::DistanceClasses, kPaperGains)
+    ->Unit(benchmark::kMillisecond);
+// Paper gains: the radar-only block (0.9025) dominates, and the link-driven
+// blocks are only solved until certified below it.
+BENCHMARK_CAPTURE(BM_Aplf24, all_links_distinct, LinkSet::AllDistinct, kPaperGains)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
+// Stiff gains: the links decide, every block is solved.
+BENCHMARK_CAPTURE(BM_Aplf24, all_links_distinct_stiff, LinkSet::AllDistinct, kStiffGains)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
+
+// The last follower's block alone (2^22 modes), solved to a certified
+// radius whether or not another block dominates it.
+void BM_Aplf24LastBlock(benchmark::State& state, ControlGains gains) {
+  const PlatoonModel m = aplf(24, LinkSet::AllDistinct, gains);
+  const std::vector<PlatoonBlock> blocks = platoon_blocks(m);
+  const Mjls& last = blocks.back().system;
+  SpectralResult r{};
+  for (auto _ : state) {
+    r = second_moment_radius(last, SolverOptions{});
+    keep(r.rho);
+  }
+  report(state, r.rho, r.certificate);
+}
+BENCHMARK_CAPTURE(BM_Aplf24LastBlock, paper_gains, kPaperGains)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1);
+BENCHMARK_CAPTURE(BM_Aplf24LastBlock, stiff_gains, kStiffGains)
     ->Unit(benchmark::kSecond)
     ->Iterations(1);
 
@@ -177,4 +214,11 @@ BENCHMARK(BM_DenseS)->Arg(5)->Unit(benchmark::kSecond)->Iterations(1);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  platoon::analyzer::reuse_freed_memory();  // as the analyzer does
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -48,6 +48,10 @@ analyzer_cli_test(missing_file "mjls --case ${data}/does_not_exist.json" 2 "does
 analyzer_cli_test(bad_option "mjls --case ${data}/generic.json --method fastest" 2 "method")
 analyzer_cli_test(platoon "mjls --case ${data}/platoon5.json" 0
   "\"rho_S\": 0.9025,@@\"R2\": 0\\.9@@\"stable\": true@@\"method\": \"triangular\\+@@\"certificate\"@@\"pi\": .@@\"modes\": 64,")
+analyzer_cli_test(platoon_pruned "mjls --case ${data}/platoon9_distinct.json" 0
+  "\"rho_S\": 0.9025,@@\"certified\": true@@\"method\": \"triangular\\+single-mode/dense/krylov \\(dominated\\)\"@@\"dominated\": true")
+analyzer_cli_test(platoon_every_block "mjls --case ${data}/platoon9_distinct.json --every-block" 0
+  "\"rho_S\": 0.9025,@@\"certified\": true@@\"method\": \"triangular\\+single-mode/dense/krylov\"")
 analyzer_cli_test(generic "mjls --case ${data}/generic.json" 0
   "\"rho_S\": 1\\.0681@@\"stable\": false@@\"method\": \"dense\"@@\"pi\": .")
 analyzer_cli_test(drop_variant "drop-variant --case ${data}/fast_switching.json" 0

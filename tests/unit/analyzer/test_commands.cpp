@@ -1,8 +1,8 @@
-#include "platoon/analyzer/commands.hpp"
-
 #include <gtest/gtest.h>
 
 #include <sstream>
+
+#include "platoon/analyzer/commands.hpp"
 
 namespace platoon::analyzer {
 namespace {
@@ -53,9 +53,45 @@ TEST(MjlsReport, UndecomposedPlatoonAgrees) {
   EXPECT_NEAR(split["rho_S"].get<double>(), full["rho_S"].get<double>(), 1e-9);
 }
 
+// Every link its own chain, so nothing lumps and follower 8's block has 2^7
+// modes (Krylov); the radar-only floor dominates it.
+CaseSpec distinct_links_case() {
+  std::string links;
+  for (int l = 0; l < 28; ++l) {
+    const double du = 0.05 + 0.01 * l, ud = 0.5 - 0.01 * l;
+    links += (l ? ", [" : "[") + std::to_string(1 - du) + ", " + std::to_string(du) + ", " +
+             std::to_string(ud) + ", " + std::to_string(1 - ud) + "]";
+  }
+  return parse_case(R"({"N": 9, "Kp": 0.5, "Kd": 1, "T": 0.1, "links": [)" + links + "]}",
+                    "case.json");
+}
+
+TEST(MjlsReport, DominatedBlocksAreMarkedAndEveryBlockSolvesThem) {
+  MjlsCommandOptions every_block;
+  every_block.platoon.prune_dominated_blocks = false;
+  const auto pruned = mjls_report(distinct_links_case());
+  const auto exact = mjls_report(distinct_links_case(), every_block);
+  EXPECT_DOUBLE_EQ(pruned["rho_S"].get<double>(), 0.9025);
+  EXPECT_DOUBLE_EQ(exact["rho_S"].get<double>(), 0.9025);
+  EXPECT_EQ(pruned["certified"], true);
+  ASSERT_EQ(pruned["blocks"].size(), exact["blocks"].size());
+  int dominated = 0;
+  for (std::size_t b = 0; b < pruned["blocks"].size(); ++b) {
+    EXPECT_EQ(exact["blocks"][b]["dominated"], false) << b;
+    if (pruned["blocks"][b]["dominated"] == true) {
+      ++dominated;
+      const double upper = pruned["blocks"][b]["certificate"]["upper"].get<double>();
+      EXPECT_LT(upper, 0.9025) << b;
+      EXPECT_GE(upper, exact["blocks"][b]["rho"].get<double>()) << b;
+    }
+  }
+  EXPECT_GE(dominated, 1);
+}
+
 TEST(MjlsReport, GenericBlockTriangularCaseDecomposes) {
   const CaseSpec spec = parse_case(R"({"A": [[[0.5, 0], [0.3, 1.1]], [[0.9, 0], [2, 0.2]]],
-                                      "P": [[0.6, 0.4], [0.5, 0.5]]})", "case.json");
+                                      "P": [[0.6, 0.4], [0.5, 0.5]]})",
+                                   "case.json");
   const auto r = mjls_report(spec);
   EXPECT_EQ(r["kind"], "generic");
   EXPECT_EQ(r["method"].get<std::string>().rfind("triangular+", 0), 0U);
@@ -67,8 +103,8 @@ TEST(MjlsReport, GenericBlockTriangularCaseDecomposes) {
 }
 
 TEST(DropVariantReport, Fields) {
-  const CaseSpec spec = parse_case(R"({"N": 5, "Kp": 40, "Kd": 4, "T": 0.1, "links": [[0.1, 0.9, 0.9, 0.1]]})",
-                                   "case.json");
+  const CaseSpec spec = parse_case(
+      R"({"N": 5, "Kp": 40, "Kd": 4, "T": 0.1, "links": [[0.1, 0.9, 0.9, 0.1]]})", "case.json");
   const auto r = drop_variant_report(spec, 50);
   EXPECT_GT(r["rho_S"].get<double>(), 1.0);
   EXPECT_EQ(r["proposition_applies"], true);

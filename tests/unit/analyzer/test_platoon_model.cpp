@@ -1,7 +1,8 @@
-#include "platoon/analyzer/platoon_model.hpp"
-
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include "platoon/analyzer/platoon_model.hpp"
 #include "test_helpers.hpp"
 
 namespace platoon::analyzer {
@@ -25,7 +26,8 @@ TEST(CommGraph, CommLinksInBitOrder) {
   EXPECT_EQ(pairs(CommGraph::from_topology(Topology::PLF, 4)), (Pairs{{0, 2}, {0, 3}}));
   EXPECT_EQ(pairs(CommGraph::from_topology(Topology::TPF, 5)), (Pairs{{0, 2}, {1, 3}, {2, 4}}));
   EXPECT_EQ(pairs(CommGraph::from_topology(Topology::BD, 4)), (Pairs{{2, 1}, {3, 2}}));
-  EXPECT_EQ(pairs(CommGraph::from_topology(Topology::BDL, 4)), (Pairs{{2, 1}, {0, 2}, {3, 2}, {0, 3}}));
+  EXPECT_EQ(pairs(CommGraph::from_topology(Topology::BDL, 4)),
+            (Pairs{{2, 1}, {0, 2}, {3, 2}, {0, 3}}));
 }
 
 TEST(CommGraph, AdjacencyValidation) {
@@ -90,7 +92,8 @@ TEST(Platoon, FiveVehicleAplfTriangularEqualsFullOperator) {
     ASSERT_EQ(full.dim(), 8);
     const PlatoonAnalysis a = analyze_platoon(m);
     ASSERT_EQ(a.blocks.size(), 4U);  // one block per follower
-    for (std::size_t b = 0; b < 4; ++b) EXPECT_EQ(a.blocks[b].vehicles, std::vector<unsigned>{unsigned(b + 1)});
+    for (std::size_t b = 0; b < 4; ++b)
+      EXPECT_EQ(a.blocks[b].vehicles, std::vector<unsigned>{unsigned(b + 1)});
     const SpectralResult operator_rho = second_moment_radius(full, krylov_only());
     EXPECT_NEAR(a.rho_s, operator_rho.rho, 1e-8 * a.rho_s) << "Kp " << gains.first;
     // Each block also equals the dense S of that block.
@@ -102,8 +105,10 @@ TEST(Platoon, FiveVehicleAplfTriangularEqualsFullOperator) {
 
 TEST(Platoon, AbsoluteDynamicsIsMaxOfOneAndErrorDynamics) {
   for (const auto& gains : {std::pair{0.5, 1.0}, std::pair{40.0, 4.0}}) {
-    const PlatoonModel err = model(Topology::APLF, 5, gains.first, gains.second, 8, Dynamics::Error);
-    const PlatoonModel abs = model(Topology::APLF, 5, gains.first, gains.second, 8, Dynamics::Absolute);
+    const PlatoonModel err =
+        model(Topology::APLF, 5, gains.first, gains.second, 8, Dynamics::Error);
+    const PlatoonModel abs =
+        model(Topology::APLF, 5, gains.first, gains.second, 8, Dynamics::Absolute);
     const double rho_err = analyze_platoon(err).rho_s;
     EXPECT_NEAR(analyze_platoon(abs).rho_s, std::max(1.0, rho_err), 1e-12);
   }
@@ -143,20 +148,117 @@ TEST(Platoon, DesignCheckStableModesUnstableSwitching) {
   EXPECT_LT(analyze_platoon(m).rho_s, 1.0);
 }
 
-TEST(Platoon, LumpingIdenticalLinksIsExact) {
-  PlatoonModel m = model(Topology::APLF, 7, 2.0, 1.5, 30);
-  // Two chains alternating over the links: classes of several identical links.
+// Two chains alternating over the links (classes of several identical
+// links), analysed with and without lumping them: every block must agree.
+struct LumpedAndPlain {
+  PlatoonAnalysis lumped, plain;
+};
+LumpedAndPlain analyse_lumped_and_plain(PlatoonModel m) {
   for (std::size_t l = 0; l < m.links.size(); ++l)
     m.links[l] = l % 2 ? gilbert_chain({0.6, 0.4, 0.2, 0.8}) : gilbert_chain({0.2, 0.8, 0.5, 0.5});
-  PlatoonOptions unlumped;
+  PlatoonOptions lumped;
+  lumped.prune_dominated_blocks = false;  // every block's own radius is compared
+  PlatoonOptions unlumped = lumped;
   unlumped.blocks.lump_identical_links = false;
-  const PlatoonAnalysis lumped = analyze_platoon(m);
-  const PlatoonAnalysis plain = analyze_platoon(m, unlumped);
-  EXPECT_LT(lumped.blocks.back().modes, plain.blocks.back().modes);
-  EXPECT_EQ(plain.blocks.back().modes, 32);  // follower 6: 5 comm links
-  for (std::size_t b = 0; b < plain.blocks.size(); ++b)
-    EXPECT_NEAR(lumped.blocks[b].spectral.rho, plain.blocks[b].spectral.rho, 1e-9) << "block " << b;
-  EXPECT_NEAR(lumped.r2, plain.r2, 1e-12);
+  LumpedAndPlain out{analyze_platoon(m, lumped), analyze_platoon(m, unlumped)};
+  for (std::size_t b = 0; b < out.plain.blocks.size(); ++b) {
+    const double rho = out.plain.blocks[b].spectral.rho;
+    EXPECT_NEAR(out.lumped.blocks[b].spectral.rho, rho, 1e-9 * rho) << "block " << b;
+  }
+  EXPECT_NEAR(out.lumped.r2, out.plain.r2, 1e-12 * std::max(1.0, out.plain.r2));
+  return out;
+}
+
+TEST(Platoon, LumpingIdenticalLinksIsExact) {
+  const LumpedAndPlain a = analyse_lumped_and_plain(model(Topology::APLF, 7, 2.0, 1.5, 30));
+  EXPECT_LT(a.lumped.blocks.back().modes, a.plain.blocks.back().modes);
+  EXPECT_EQ(a.plain.blocks.back().modes, 32);  // follower 6: 5 comm links
+}
+
+// The same at a size where the eigensolver's passes over the basis are split
+// over the cores (2^16 modes in the last block, 12 row chunks).
+TEST(Platoon, LumpingIdenticalLinksIsExactOnManyModes) {
+  const LumpedAndPlain a = analyse_lumped_and_plain(model(Topology::APLF, 18, 40.0, 4.0, 30));
+  const BlockResult& last = a.plain.blocks.back();
+  ASSERT_EQ(last.modes, Index{1} << 16);
+  EXPECT_EQ(last.spectral.method, "krylov");
+  const Certificate& c = last.spectral.certificate;
+  EXPECT_TRUE(c.converged);
+  EXPECT_LE(c.lower, last.spectral.rho * (1 + 1e-12));
+  EXPECT_GE(c.upper, last.spectral.rho * (1 - 1e-12));
+  EXPECT_LE(c.upper - c.lower, 1e-6 * last.spectral.rho);
+}
+
+// Pruning dominated blocks changes neither rho(S) nor its certificate, only
+// the work spent on blocks that cannot be the largest. With soft gains the
+// radar-only block of follower 1 (0.9025, DESIGN.md s5) dominates every
+// link-driven block; with stiff gains the links decide.
+struct PrunedAndExact {
+  PlatoonAnalysis pruned, exact;
+};
+PrunedAndExact analyse_pruned_and_exact(const PlatoonModel& m) {
+  PlatoonOptions every_block;
+  every_block.prune_dominated_blocks = false;
+  PrunedAndExact out{analyze_platoon(m), analyze_platoon(m, every_block)};
+  const PlatoonAnalysis& p = out.pruned;
+  const PlatoonAnalysis& e = out.exact;
+  EXPECT_NEAR(p.rho_s, e.rho_s, 1e-12 * e.rho_s);
+  EXPECT_TRUE(p.certificate.converged);
+  EXPECT_LE(p.certificate.lower, p.rho_s * (1 + 1e-12));
+  EXPECT_GE(p.certificate.upper, p.rho_s * (1 - 1e-12));
+  EXPECT_LE(p.certificate.upper - p.certificate.lower, 1e-6 * p.rho_s);
+  EXPECT_LE(p.certificate.operator_applications, e.certificate.operator_applications);
+  EXPECT_DOUBLE_EQ(p.r2, e.r2);
+  EXPECT_EQ(p.blocks.size(), e.blocks.size());
+  for (std::size_t b = 0; b < std::min(p.blocks.size(), e.blocks.size()); ++b) {
+    const SpectralResult& pruned = p.blocks[b].spectral;
+    const double exact = e.blocks[b].spectral.rho;
+    EXPECT_FALSE(e.blocks[b].spectral.dominated);
+    if (pruned.dominated) {
+      // What is certified: the block's radius lies under its upper bound,
+      // which lies under the platoon's lower bound.
+      EXPECT_GE(pruned.certificate.upper, exact * (1 - 1e-12)) << "block " << b;
+      EXPECT_LT(pruned.certificate.upper, p.certificate.lower) << "block " << b;
+      EXPECT_LE(pruned.certificate.lower, exact * (1 + 1e-12)) << "block " << b;
+      EXPECT_EQ(pruned.method, "krylov (dominated)");
+    } else {
+      EXPECT_NEAR(pruned.rho, exact, 1e-9 * exact) << "block " << b;
+    }
+  }
+  return out;
+}
+
+std::size_t dominated_blocks(const PlatoonAnalysis& a) {
+  return static_cast<std::size_t>(std::count_if(
+      a.blocks.begin(), a.blocks.end(), [](const auto& b) { return b.spectral.dominated; }));
+}
+
+TEST(Platoon, BlocksBelowTheRadarFloorArePrunedExactly) {
+  const PrunedAndExact a = analyse_pruned_and_exact(model(Topology::APLF, 12, 0.5, 1.0, 4));
+  EXPECT_NEAR(a.exact.rho_s, 0.9025, 1e-12);  // the radar-only floor
+  // Every block solved by Krylov (2^7 modes and up) is below it.
+  std::size_t krylov_blocks = 0;
+  for (std::size_t b = 0; b < a.exact.blocks.size(); ++b) {
+    if (a.exact.blocks[b].spectral.method != "krylov") continue;
+    ++krylov_blocks;
+    // ... and settled in fewer applications than its own radius needs.
+    EXPECT_LT(a.pruned.blocks[b].spectral.certificate.operator_applications,
+              a.exact.blocks[b].spectral.certificate.operator_applications)
+        << "block " << b;
+  }
+  ASSERT_GE(krylov_blocks, 3U);
+  EXPECT_EQ(dominated_blocks(a.pruned), krylov_blocks);
+  EXPECT_NE(a.pruned.method.find("krylov (dominated)"), std::string::npos) << a.pruned.method;
+}
+
+TEST(Platoon, TheDominantLinkDrivenBlockIsNeverPruned) {
+  const PrunedAndExact a = analyse_pruned_and_exact(model(Topology::APLF, 12, 40.0, 4.0, 4));
+  const auto largest = std::max_element(
+      a.exact.blocks.begin(), a.exact.blocks.end(),
+      [](const auto& x, const auto& y) { return x.spectral.rho < y.spectral.rho; });
+  ASSERT_FALSE(largest->links.empty());  // the links decide here
+  const auto index = static_cast<std::size_t>(largest - a.exact.blocks.begin());
+  EXPECT_FALSE(a.pruned.blocks[index].spectral.dominated);
 }
 
 TEST(Platoon, OtherVehicleAheadTopologiesDecompose) {
@@ -165,7 +267,8 @@ TEST(Platoon, OtherVehicleAheadTopologiesDecompose) {
   // up to 7 in A (x) A) that a dense eigensolver only resolves to ~1e-3. The
   // blocks give it exactly.
   const PlatoonModel pf = model(Topology::PF, 5, 2.0, 1.5, 40);
-  const double radar_only = spectral_radius(closed_loop_matrix(Eigen::MatrixXd::Ones(1, 1), pf.gains));
+  const double radar_only =
+      spectral_radius(closed_loop_matrix(Eigen::MatrixXd::Ones(1, 1), pf.gains));
   EXPECT_NEAR(analyze_platoon(pf).rho_s, radar_only * radar_only, 1e-15);
   EXPECT_EQ(analyze_platoon(pf).blocks.size(), 4U);
   for (const Topology t : {Topology::PLF, Topology::TPF}) {

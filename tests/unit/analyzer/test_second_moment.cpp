@@ -1,7 +1,6 @@
-#include "platoon/analyzer/second_moment.hpp"
-
 #include <gtest/gtest.h>
 
+#include "platoon/analyzer/second_moment.hpp"
 #include "test_helpers.hpp"
 
 namespace platoon::analyzer {
@@ -50,8 +49,9 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(SecondMoment, KroneckerChainMatchesDenseS) {
   std::mt19937_64 rng(11);
   for (int trial = 0; trial < 4; ++trial) {
-    const ModeChain chain = ModeChain::independent(
-        {gilbert_tpm(0.1 + 0.2 * trial, 0.5), random_stochastic(rng, 3), gilbert_tpm(0.7, 0.05 + 0.1 * trial)});
+    const ModeChain chain =
+        ModeChain::independent({gilbert_tpm(0.1 + 0.2 * trial, 0.5), random_stochastic(rng, 3),
+                                gilbert_tpm(0.7, 0.05 + 0.1 * trial)});
     const Mjls system = make_mjls(random_matrices(rng, chain.modes(), 3, 0.4, 1.3), chain);
     const double reference = dense_rho(system);
     EXPECT_NEAR(second_moment_radius(system).rho, reference, 1e-8 * reference);
@@ -74,7 +74,8 @@ TEST(SecondMoment, IidChainGivesR2) {
   Eigen::VectorXd pi = Eigen::VectorXd::Random(5).cwiseAbs() + Eigen::VectorXd::Constant(5, 0.1);
   pi /= pi.sum();
   const Eigen::MatrixXd iid = Eigen::VectorXd::Ones(5) * pi.transpose();  // all rows equal
-  const Mjls system = make_mjls(random_matrices(rng, 5, 3, 0.5, 1.4), ModeChain::explicit_matrix(iid));
+  const Mjls system =
+      make_mjls(random_matrices(rng, 5, 3, 0.5, 1.4), ModeChain::explicit_matrix(iid));
   const double r2 = testing::r2_by_definition(system, pi);
   EXPECT_NEAR(bernoulli_r2(system), r2, 1e-10);
   EXPECT_NEAR(second_moment_radius(system).rho, r2, 1e-8 * r2);
@@ -102,19 +103,48 @@ TEST(SecondMoment, CollatzWielandtBoundsHoldForAnyPositiveTuple) {
   }
 }
 
-TEST(SecondMoment, ManyModesKrylovMatchesDenseFallback) {
-  // 2^6 modes of 3 x 3 matrices: 384 packed unknowns, Krylov path by default.
+// 2^6 modes of 3 x 3 matrices: 384 packed unknowns, Krylov path by default.
+Mjls six_links_of_3x3() {
   std::mt19937_64 rng(15);
   std::vector<Eigen::MatrixXd> factors;
   for (int l = 0; l < 6; ++l) factors.push_back(gilbert_tpm(0.05 + 0.1 * l, 0.6 - 0.05 * l));
   const ModeChain chain = ModeChain::independent(factors);
-  const Mjls system = make_mjls(random_matrices(rng, chain.modes(), 3, 0.6, 1.1), chain);
+  return make_mjls(random_matrices(rng, chain.modes(), 3, 0.6, 1.1), chain);
+}
+
+TEST(SecondMoment, ManyModesKrylovMatchesDenseFallback) {
+  const Mjls system = six_links_of_3x3();
   const SpectralResult krylov = second_moment_radius(system);
   const SpectralResult dense = second_moment_radius_dense(system);
   EXPECT_EQ(krylov.method, "krylov");
   EXPECT_NEAR(krylov.rho, dense.rho, 1e-8 * dense.rho);
   EXPECT_TRUE(krylov.certificate.converged);
   EXPECT_LT(krylov.certificate.residual, 1e-6);
+}
+
+// Told that another block has a radius of at least `dominated_below`, the
+// solver stops once it certifies its own radius is smaller, and only then.
+TEST(SecondMoment, DominanceStopsOnlyWithACertifiedUpperBoundBelowTheBar) {
+  const Mjls system = six_links_of_3x3();
+  const SpectralResult exact = second_moment_radius(system);
+  ASSERT_FALSE(exact.dominated);
+
+  SolverOptions above;
+  above.dominated_below = exact.rho * 1.01;
+  const SpectralResult dominated = second_moment_radius(system, above);
+  EXPECT_TRUE(dominated.dominated);
+  EXPECT_EQ(dominated.method, "krylov (dominated)");
+  EXPECT_LT(dominated.certificate.upper, above.dominated_below);
+  EXPECT_GE(dominated.certificate.upper, exact.rho * (1 - 1e-12));
+  EXPECT_LE(dominated.certificate.lower, exact.rho * (1 + 1e-12));
+  EXPECT_LT(dominated.certificate.operator_applications, exact.certificate.operator_applications);
+
+  SolverOptions below;
+  below.dominated_below = exact.rho * 0.99;
+  const SpectralResult solved = second_moment_radius(system, below);
+  EXPECT_FALSE(solved.dominated);
+  EXPECT_NEAR(solved.rho, exact.rho, 1e-12 * exact.rho);
+  EXPECT_LE(solved.certificate.upper - solved.certificate.lower, 1e-6 * solved.rho);
 }
 
 }  // namespace

@@ -36,7 +36,7 @@ struct CommLink {
 };
 
 class CommGraph {
-public:
+ public:
   static CommGraph from_topology(Topology topology, unsigned vehicles);
   // listens[i][j]: vehicle i uses vehicle j's state. Throws
   // std::invalid_argument (reason only) if the leader listens to anybody, a
@@ -51,7 +51,7 @@ public:
   // L = D - Adj with the radar edges and the comm links whose up[l] is true.
   Eigen::MatrixXd laplacian(const std::vector<bool>& up) const;
 
-private:
+ private:
   CommGraph(Topology topology, std::vector<std::vector<bool>> listens);
   Topology topology_;
   std::vector<std::vector<bool>> listens_;
@@ -93,7 +93,7 @@ Mjls full_platoon_mjls(const PlatoonModel& model, unsigned chain_power = 1);
 // become c + 1 (the paper's profiles tabulate TPMs at a few distances, so
 // many links share a chain).
 struct BlockOptions {
-  unsigned chain_power = 1;         // n: every link chain replaced by P^n (drop variant)
+  unsigned chain_power = 1;  // n: every link chain replaced by P^n (drop variant)
   bool lump_identical_links = true;
 };
 
@@ -111,7 +111,8 @@ struct PlatoonBlock {
   Mjls system;                     // modes after lumping
   Eigen::VectorXd mode_law;        // stationary law of the unpowered block chain
 };
-std::vector<PlatoonBlock> platoon_blocks(const PlatoonModel& model, const BlockOptions& options = {});
+std::vector<PlatoonBlock> platoon_blocks(const PlatoonModel& model,
+                                         const BlockOptions& options = {});
 
 struct BlockResult {
   std::vector<unsigned> vehicles;
@@ -135,6 +136,13 @@ struct PlatoonOptions {
   SolverOptions solver;
   BlockOptions blocks;
   bool concurrent_blocks = true;  // solve independent blocks on several cores
+  // rho(S) is the largest block radius, so a block whose radius is certified
+  // below another block's certified lower bound need not be solved further:
+  // blocks are then solved smallest first, one after the other, each told the
+  // best lower bound so far (SolverOptions::dominated_below), and a dominated
+  // block reports only its upper bound (SpectralResult::dominated). Off: every
+  // block to its own certified radius, blocks concurrently.
+  bool prune_dominated_blocks = true;
 };
 
 // rho(S) and R2 through the block decomposition.

@@ -35,7 +35,9 @@
 namespace platoon::analyzer {
 
 // Free entries of a symmetric n x n matrix (upper triangle, column by column).
-constexpr Index packed_size(Index n) { return n * (n + 1) / 2; }
+constexpr Index packed_size(Index n) {
+  return n * (n + 1) / 2;
+}
 
 // The second-moment operator on packed symmetric tuples, with the interface
 // Spectra expects of a user-defined operator. Not thread-safe (scratch buffer),
@@ -51,7 +53,7 @@ constexpr Index packed_size(Index n) { return n * (n + 1) / 2; }
 // magnitude with many links; in floating point that keeps every mode of the
 // computed Perron tuple accurate and the bounds tight.
 class SecondMomentOperator {
-public:
+ public:
   using Scalar = double;
   explicit SecondMomentOperator(const Mjls& system);
 
@@ -64,19 +66,19 @@ public:
   const Mjls& system() const { return *system_; }
   Index applications() const { return applications_; }
 
-private:
+ private:
   const Mjls* system_;
   std::vector<Eigen::MatrixXd> factor_weights_;  // factored chain: rescaled factors
   std::vector<Index> factor_strides_;
-  Eigen::MatrixXd dense_weights_;                // explicit chain: rescaled P
+  Eigen::MatrixXd dense_weights_;  // explicit chain: rescaled P
   mutable std::vector<double> scratch_;
   mutable Index applications_ = 0;
 };
 
 struct Certificate {
-  double lower = 0.0;  // Collatz-Wielandt lower bound on rho(S)
+  double lower = 0.0;                                      // Collatz-Wielandt lower bound on rho(S)
   double upper = std::numeric_limits<double>::infinity();  // ... upper bound
-  double residual = 0.0;  // ||T v - rho v|| / ||v|| for the returned Perron tuple v
+  double residual = 0.0;   // ||T v - rho v|| / ||v|| for the returned Perron tuple v
   bool converged = false;  // the eigensolver met its tolerance
   Index operator_applications = 0;
 };
@@ -85,22 +87,31 @@ struct SpectralResult {
   double rho = 0.0;
   std::string method;  // "single-mode", "dense" or "krylov"
   Certificate certificate;
+  // The solver stopped once certificate.upper fell below
+  // SolverOptions::dominated_below: only that bound is certified, rho is an
+  // unconverged estimate.
+  bool dominated = false;
 };
 
 enum class SolverMethod { Automatic, Dense, Krylov };
 
 struct SolverOptions {
   SolverMethod method = SolverMethod::Automatic;
-  double tolerance = 1e-12;   // Spectra's relative tolerance on Ritz values
+  double tolerance = 1e-12;  // Spectra's relative tolerance on Ritz values
   Index max_restarts = 2000;
-  Index quick_basis = 8;      // ncv of the first, single-eigenvalue attempt
-  Index quick_restarts = 40;  // its restart budget before asking for more eigenvalues
-  Index eigenvalues = 6;      // nev of the retries: several, for peripheral eigenvalues
-  Index basis = 20;           // their ncv (doubled on the last attempt)
-  Index dense_limit = 200;    // packed dimension up to which dense is used
+  Index quick_basis = 8;              // ncv of the first, single-eigenvalue attempt
+  Index quick_restarts = 40;          // its restart budget before asking for more eigenvalues
+  Index eigenvalues = 6;              // nev of the retries: several, for peripheral eigenvalues
+  Index basis = 20;                   // their ncv (doubled on the last attempt)
+  Index dense_limit = 200;            // packed dimension up to which dense is used
   Index dense_fallback_limit = 2500;  // dense rescue if Krylov fails to converge
   double certificate_gap = 1e-6;      // (upper - lower) / rho accepted as certified
   std::size_t memory_budget_bytes = std::size_t{4} << 30;  // caps the Krylov basis
+  // When > 0, the caller only needs to know whether rho(S) is below this
+  // (another block of the platoon has a certified radius at least this
+  // large): the Krylov solver stops as soon as it certifies an upper bound
+  // under it, and says so in SpectralResult::dominated.
+  double dominated_below = 0.0;
 };
 
 // rho(S) of the system, by the cheapest exact method: single mode -> rho(A)^2,
