@@ -133,32 +133,21 @@ json generic_report(const Mjls& system, const MjlsCommandOptions& options) {
       options.decompose ? triangular_blocks(system.matrices) : std::vector<std::vector<Index>>{};
   if (blocks.size() > 1) {
     // Same chain, smaller state: structure.hpp, part (1)-(2) of the proof.
-    double rho = 0.0;
-    Certificate c;
-    c.upper = 0.0;
-    c.converged = true;
-    std::string methods;
+    BlockwiseRadius total;
     json block_reports = json::array();
     for (const auto& states : blocks) {
       const SpectralResult r =
           second_moment_radius(diagonal_block(system, states), options.platoon.solver);
-      rho = std::max(rho, r.rho);
-      c.lower = std::max(c.lower, r.certificate.lower);
-      c.upper = std::max(c.upper, r.certificate.upper);
-      c.residual = std::max(c.residual, r.certificate.residual);
-      c.converged = c.converged && r.certificate.converged;
-      c.operator_applications += r.certificate.operator_applications;
-      if (methods.find(r.method) == std::string::npos)
-        methods += (methods.empty() ? "" : "/") + r.method;
+      total.add(r);
       block_reports.push_back({{"states", states},
                                {"rho", r.rho},
                                {"method", r.method},
                                {"certificate", certificate_json(r.certificate)}});
     }
-    report["rho_S"] = rho;
-    report["method"] = "triangular+" + methods;
-    report["certificate"] = certificate_json(c);
-    report["certified"] = certified(rho, c);
+    report["rho_S"] = total.rho;
+    report["method"] = "triangular+" + total.methods;
+    report["certificate"] = certificate_json(total.certificate);
+    report["certified"] = certified(total.rho, total.certificate);
     report["blocks"] = block_reports;
   } else {
     const SpectralResult r = second_moment_radius(system, options.platoon.solver);

@@ -264,12 +264,6 @@ PlatoonBlock leader_block(const PlatoonModel& model) {
                       Eigen::VectorXd::Ones(1)};
 }
 
-void append_method(std::string& methods, const std::string& method) {
-  if (("/" + methods + "/").find("/" + method + "/") != std::string::npos) return;
-  if (!methods.empty()) methods += "/";
-  methods += method;
-}
-
 }  // namespace
 
 std::optional<Topology> topology_from_string(std::string_view name) {
@@ -468,25 +462,15 @@ PlatoonAnalysis analyze_platoon(const PlatoonModel& model, const PlatoonOptions&
   }
 
   PlatoonAnalysis analysis{0.0, 0.0, "", {}, {}};
-  analysis.certificate.converged = true;
-  std::string methods;
+  BlockwiseRadius total;
   for (auto& r : results) {
-    // A dominated block's radius is below another's, so only its (certified)
-    // bounds enter; its estimate and residual say nothing about rho(S).
-    const bool dominated = r->spectral.dominated;
-    if (!dominated) analysis.rho_s = std::max(analysis.rho_s, r->spectral.rho);
+    total.add(r->spectral);
     analysis.r2 = std::max(analysis.r2, r->r2);
-    Certificate& c = analysis.certificate;
-    c.lower = std::max(c.lower, r->spectral.certificate.lower);
-    c.upper = analysis.blocks.empty() ? r->spectral.certificate.upper
-                                      : std::max(c.upper, r->spectral.certificate.upper);
-    if (!dominated) c.residual = std::max(c.residual, r->spectral.certificate.residual);
-    c.converged = c.converged && (dominated || r->spectral.certificate.converged);
-    c.operator_applications += r->spectral.certificate.operator_applications;
-    append_method(methods, r->spectral.method);
     analysis.blocks.push_back(std::move(*r));
   }
-  analysis.method = analysis.blocks.size() > 1 ? "triangular+" + methods : methods;
+  analysis.rho_s = total.rho;
+  analysis.certificate = total.certificate;
+  analysis.method = analysis.blocks.size() > 1 ? "triangular+" + total.methods : total.methods;
   return analysis;
 }
 

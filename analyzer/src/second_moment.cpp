@@ -148,10 +148,10 @@ bool generalized_eigen_range(const Mat<N>& x, const Mat<N>& y, Bounds& out) {
   return true;
 }
 
-// Per-mode extreme eigenvalues of a packed tuple.
 // Modes per thread of the per-mode passes below.
 constexpr Index kModesPerThread = Index{1} << 14;
 
+// Per-mode extreme eigenvalues of a packed tuple.
 template <int N>
 void block_eigen_ranges(const double* x, Index n, Index modes, std::vector<Bounds>& out) {
   const Index s = packed_size(n);
@@ -399,6 +399,19 @@ Bounds collatz_wielandt(const SecondMomentOperator& op, Eigen::VectorXd tuple, W
 
 Bounds collatz_wielandt_bounds(const SecondMomentOperator& op, Eigen::VectorXd tuple) {
   return collatz_wielandt(op, std::move(tuple), Wanted::Both);
+}
+
+void BlockwiseRadius::add(const SpectralResult& block) {
+  const Certificate& b = block.certificate;
+  if (!block.dominated) rho = std::max(rho, block.rho);
+  certificate.lower = std::max(certificate.lower, b.lower);
+  certificate.upper = std::max(certificate.upper, b.upper);
+  if (!block.dominated) certificate.residual = std::max(certificate.residual, b.residual);
+  certificate.converged = certificate.converged && (block.dominated || b.converged);
+  certificate.operator_applications += b.operator_applications;
+  if (("/" + methods + "/").find("/" + block.method + "/") != std::string::npos) return;
+  if (!methods.empty()) methods += "/";
+  methods += block.method;
 }
 
 SpectralResult second_moment_radius_dense(const Mjls& system) {

@@ -138,10 +138,11 @@ struct PlatoonOptions {
   bool concurrent_blocks = true;  // solve independent blocks on several cores
   // rho(S) is the largest block radius, so a block whose radius is certified
   // below another block's certified lower bound need not be solved further:
-  // blocks are then solved smallest first, one after the other, each told the
-  // best lower bound so far (SolverOptions::dominated_below), and a dominated
-  // block reports only its upper bound (SpectralResult::dominated). Off: every
-  // block to its own certified radius, blocks concurrently.
+  // the dense blocks are solved first, then the Krylov blocks smallest first,
+  // one after the other, each told the best lower bound so far
+  // (SolverOptions::dominated_below); a dominated block reports only its
+  // bounds (SpectralResult::dominated). Off: every block to its own certified
+  // radius.
   bool prune_dominated_blocks = true;
 };
 

@@ -93,6 +93,17 @@ struct SpectralResult {
   bool dominated = false;
 };
 
+// rho(S) of a block-triangular system from its diagonal blocks' results: the
+// largest radius, bounds by the max of the blocks' bounds. A dominated block
+// enters with its bounds only (its estimate and residual say nothing about
+// rho(S)). `methods` lists each block method once, joined by "/".
+struct BlockwiseRadius {
+  double rho = 0.0;
+  Certificate certificate{0.0, 0.0, 0.0, true, 0};
+  std::string methods;
+  void add(const SpectralResult& block);
+};
+
 enum class SolverMethod { Automatic, Dense, Krylov };
 
 struct SolverOptions {
