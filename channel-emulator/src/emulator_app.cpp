@@ -41,7 +41,7 @@ struct EmulatorApp::Dds {
     rx_writers.reserve(vehicles);
     for (unsigned i = 0; i < vehicles; ++i) {
       rx_topics.emplace_back(participant, wire::topic::rx_frame_for(i));
-      rx_writers.emplace_back(participant, rx_topics.back(), wire::Qos::lossless());
+      rx_writers.emplace_back(participant, rx_topics.back(), wire::Qos::stream());
     }
     waitset.attach(bsm_reader);
   }

@@ -44,6 +44,11 @@ Qos Qos::lossless() {
   q.reliable().keep_all().volatile_durability();
   return q;
 }
+Qos Qos::stream() {
+  Qos q;
+  q.reliable().keep_last(kStreamDepth).volatile_durability();
+  return q;
+}
 Qos Qos::latest_state() {
   Qos q;
   q.reliable().keep_last(1).transient_local();

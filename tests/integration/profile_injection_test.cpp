@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <regex>
 #include <set>
 #include <thread>
@@ -164,11 +165,25 @@ TEST(ProfileInjection, NoEmulatorAnsweringExitsTwo) {
   EXPECT_NE(r.output.find("no channel emulator answered"), std::string::npos) << r.output;
 }
 
+// Rows that break a rule, and the step of the first.
+struct Tally {
+  std::size_t count = 0;
+  std::optional<std::uint32_t> first;
+  void add(std::uint32_t step) {
+    if (count++ == 0) first = step;
+  }
+  std::string first_step() const {
+    return first ? " (first at step " + std::to_string(*first) + ")" : "";
+  }
+};
+
 TEST(ProfileInjection, RestartedEmulatorComesBackWithTheLastAcceptedProfile) {
   FaultRow fault_row("channel emulator killed (SIGKILL) in lockstep, restarted with --resume",
-                     "inject a profile on link 1->4, kill the emulator, start a new one",
-                     "it resumes at the agents' step with the accepted profile; one decision per "
-                     "link and step, nothing unmodeled",
+                     "inject a profile on link 1->4, kill the emulator, start a new one, run "
+                     "4000 steps on",
+                     "it resumes at the agents' step with the accepted profile; nobody absent "
+                     "(the dead emulator's reader does not hold up the agents' writers), one "
+                     "decision per link and step, nothing unmodeled",
                      "survived");
   TempDir dir("restart");
   const std::uint32_t domain = 122;
@@ -224,31 +239,47 @@ TEST(ProfileInjection, RestartedEmulatorComesBackWithTheLastAcceptedProfile) {
   recorder.poll(100ms);
   const std::size_t before_restart = recorder.links().size();
   emulator.emplace("emulator", emulator_argv(true), dir.path() / "emulator-2.log");
+  // Long enough after the kill that the agents' Bsm writers would have
+  // filled Cyclone's largest throttling mark (500 kB, about 1600 Bsms) for
+  // the dead emulator's reader, which stays matched until its lease expires
+  // (10 s): a keep-all writer then stalls and its agent is declared absent.
+  constexpr std::size_t kStepsAfterRestart = 4000;
+  constexpr std::size_t kLinks = 5 * 4;
   ASSERT_TRUE(wait_for(
       [&] {
         recorder.poll(10ms);
-        return recorder.links().size() > before_restart + 600;
+        return recorder.links().size() > before_restart + kStepsAfterRestart * kLinks;
       },
       60s))
       << read_file(dir.path() / "emulator-2.log");
 
   const std::string log2 = read_file(dir.path() / "emulator-2.log");
   EXPECT_NE(log2.find("profile lose-1-4 (restored) accepted"), std::string::npos) << log2;
+  EXPECT_EQ(log2.find("absent"), std::string::npos) << "nobody froze or died:\n" << log2;
+  // Counted, with the first offending step: a broken run has thousands.
   std::size_t target_rows = 0;
+  Tally absent, target_not_erased, untargeted_profiled, unmodeled;
   for (std::size_t i = before_restart; i < recorder.links().size(); ++i) {
     const core::LinkRow& row = recorder.links()[i];
+    if (row.outcome == core::LinkOutcome::Absent) absent.add(row.step);
     if (row.sender == 1 && row.receiver == 4) {
       ++target_rows;
-      EXPECT_EQ(row.outcome, core::LinkOutcome::Erased) << "step " << row.step;
-      EXPECT_GE(row.profile_id, 1u);
+      if (row.outcome != core::LinkOutcome::Erased || row.profile_id < 1) {
+        target_not_erased.add(row.step);
+      }
     } else {
-      EXPECT_EQ(row.profile_id, 0u);
+      if (row.profile_id != 0) untargeted_profiled.add(row.step);
       // Every agent resends its last two Bsms to the new emulator, so the
       // step it resumes at is decided with every sender's Bsm.
-      EXPECT_NE(row.outcome, core::LinkOutcome::Unmodeled) << "step " << row.step;
+      if (row.outcome == core::LinkOutcome::Unmodeled) unmodeled.add(row.step);
     }
   }
-  EXPECT_GT(target_rows, 50u);
+  EXPECT_EQ(absent.count, 0u) << absent.first_step();
+  EXPECT_EQ(target_not_erased.count, 0u)
+      << "link 1->4 not erased by the restored profile" << target_not_erased.first_step();
+  EXPECT_EQ(untargeted_profiled.count, 0u) << untargeted_profiled.first_step();
+  EXPECT_EQ(unmodeled.count, 0u) << unmodeled.first_step();
+  EXPECT_GE(target_rows, kStepsAfterRestart);
   // One decision per link and step, across the restart.
   std::set<std::tuple<std::uint32_t, unsigned, unsigned>> decided;
   for (const core::LinkRow& row : recorder.links()) {

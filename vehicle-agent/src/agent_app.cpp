@@ -22,11 +22,11 @@ struct AgentApp::Dds {
   Dds(const AgentConfig& config)
       : participant(config.domain_id, config.dds_config_xml),
         bsm_topic(participant, wire::topic::kBsm),
-        bsm_writer(participant, bsm_topic, wire::Qos::lossless()),
+        bsm_writer(participant, bsm_topic, wire::Qos::stream()),
         state_topic(participant, wire::topic::kVehicleState),
         state_writer(participant, state_topic, wire::Qos::lossless()),
         command_topic(participant, wire::topic::kAccelCommand),
-        command_writer(participant, command_topic, wire::Qos::lossless()),
+        command_writer(participant, command_topic, wire::Qos::stream()),
         rx_topic(participant, wire::topic::rx_frame_for(config.vehicle_id)),
         rx_reader(participant, rx_topic, wire::Qos::lossless()),
         waitset(participant) {

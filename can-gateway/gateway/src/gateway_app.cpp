@@ -326,7 +326,7 @@ int GatewayApp::Impl::loop() {
   wire::Topic<platoon_wire_VehicleFeedback> feedback_topic(participant,
                                                            wire::topic::kVehicleFeedback);
   wire::Writer<platoon_wire_VehicleFeedback> writer(participant, feedback_topic,
-                                                    wire::Qos::lossless());
+                                                    wire::Qos::stream());
   feedback_writer = &writer;
 
   epoll = std::make_unique<Fd>(check_errno(::epoll_create1(EPOLL_CLOEXEC), "epoll_create1"));

@@ -27,6 +27,16 @@ class Qos {
   // Reliable, keep-all, volatile: every sample between the agents, the
   // emulator and the recorder arrives, so that every loss is a modeled one.
   static Qos lossless();
+  // Reliable, keep-last(kStreamDepth), volatile: the writer side of a per-step
+  // stream between peers that keep in step (Bsm, RxFrame, AccelCommand,
+  // VehicleFeedback). A live reader acknowledges within a step or two, so
+  // it still gets every sample. A dead one stays matched until its lease
+  // expires (10 s), and a keep-all writer keeps every sample for it: Cyclone
+  // then throttles the writer (a restarted emulator's agents froze for
+  // seconds). A keep-last writer is never throttled and holds at most
+  // kStreamDepth samples per instance. Its readers stay lossless().
+  static Qos stream();
+  static constexpr int32_t kStreamDepth = 16;
   // Reliable, keep-last(1), transient-local: state a late joiner must see.
   static Qos latest_state();
   // Reliable, keep-all, transient-local: commands a late or restarted
