@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
   cli.add_option("--clock", clock, "override the scenario's clock")
       ->check(CLI::IsMember({"lockstep", "realtime"}));
   cli.add_option("--expect-recorders", config.expect_recorders,
-                 "wait until this many recorders have joined before step 0");
+                 "wait before step 0 until this many recorders record us (they say so on "
+                 "platoon/RecorderMatches, as platoon record and analyzer live do)");
   cli.add_flag("--resume", config.resume,
                "restarted mid-run: start at the agents' current step and restore the profile "
                "switches the run's recorder retained");

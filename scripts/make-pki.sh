@@ -194,14 +194,15 @@ governance | write_signed "$out/governance"
 # are dds/include/platoon/dds/wire.hpp's.
 P=platoon
 grant emulator "$P/RxFrame/* $P/LinkEvents $P/RunStatus $P/ProfileAck" \
-  "$P/Bsm $P/ProfileCommand $P/RetainedProfileCommand"
+  "$P/Bsm $P/ProfileCommand $P/RetainedProfileCommand $P/RecorderMatches"
 for ((i = 0; i < vehicles; i++)); do
   # Every agent may write AccelCommand (one topic for all vehicles); the
   # gateway binds the command's vehicle id to the agent-<id> identity.
-  grant "agent-$i" "$P/Bsm $P/VehicleState $P/AccelCommand" "$P/RxFrame/$i $P/VehicleFeedback"
+  grant "agent-$i" "$P/Bsm $P/VehicleState $P/AccelCommand" \
+    "$P/RxFrame/$i $P/VehicleFeedback $P/RecorderMatches"
 done
 grant gateway "$P/VehicleFeedback" "$P/AccelCommand"
-grant recorder "$P/RetainedProfileCommand" \
+grant recorder "$P/RetainedProfileCommand $P/RecorderMatches" \
   "$P/VehicleState $P/LinkEvents $P/RunStatus $P/ProfileCommand $P/ProfileAck"
 grant operator "$P/ProfileCommand" "$P/ProfileAck"
 grant analyzer "" "$P/*"

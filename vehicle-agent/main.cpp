@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
   dds::SecurityOptions security;
   dds::add_security_options(cli, security);
   cli.add_option("--expect-recorders", config.expect_recorders,
-                 "wait until this many recorders have joined before step 0");
+                 "wait before step 0 until this many recorders record us (they say so on "
+                 "platoon/RecorderMatches, as platoon record and analyzer live do)");
   cli.add_option("--discovery-timeout-ms", discovery_ms, "give up discovery after this long")
       ->capture_default_str();
   cli.add_option("--frame-timeout-ms", frame_ms, "give up when no RxFrame arrives this long")

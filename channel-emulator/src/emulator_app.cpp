@@ -13,6 +13,7 @@
 #include "platoon/core/channel_world.hpp"
 #include "platoon/core/sample_checks.hpp"
 #include "platoon/dds/convert.hpp"
+#include "platoon/dds/recorder_matches.hpp"
 #include "platoon/dds/stop_signal.hpp"
 #include "platoon/dds/wire.hpp"
 
@@ -36,6 +37,7 @@ struct EmulatorApp::Dds {
         retained_reader(participant, retained_topic, wire::Qos::latest_state()),
         ack_topic(participant, wire::topic::kProfileAck),
         ack_writer(participant, ack_topic, wire::Qos::durable_commands()),
+        recorders(participant),
         waitset(participant) {
     rx_topics.reserve(vehicles);
     rx_writers.reserve(vehicles);
@@ -47,13 +49,15 @@ struct EmulatorApp::Dds {
   }
 
   // Every agent and recorder matched on every topic, so nothing written from
-  // now on can be lost to discovery.
-  bool discovered(unsigned vehicles, unsigned recorders) const {
+  // now on can be lost to discovery. (The recorders' readers must have
+  // matched our link writer too, which only they can tell.)
+  bool discovered(unsigned vehicles, unsigned expected_recorders) {
     if (bsm_reader.matched() < vehicles) return false;
     for (const auto& writer : rx_writers) {
       if (writer.matched() < 1) return false;
     }
-    return link_writer.matched() >= recorders && status_writer.matched() >= recorders;
+    return link_writer.matched() >= expected_recorders &&
+           status_writer.matched() >= expected_recorders && recorders.listed_by(expected_recorders);
   }
 
   wire::Participant participant;
@@ -69,6 +73,7 @@ struct EmulatorApp::Dds {
   wire::Reader<platoon_wire_ProfileCommand> retained_reader;
   wire::Topic<platoon_wire_ProfileAck> ack_topic;
   wire::Writer<platoon_wire_ProfileAck> ack_writer;
+  wire::RecorderListing recorders;
   std::vector<wire::Topic<platoon_wire_RxFrame>> rx_topics;
   std::vector<wire::Writer<platoon_wire_RxFrame>> rx_writers;
   wire::WaitSet waitset;
@@ -366,8 +371,12 @@ int EmulatorApp::run() {
          (config_.resume && (take_bsms(0, true) >= 0) && !collector.every_sender_seen())) {
     if (int sig = dds::stop_signal()) return 128 + sig;
     if (Clock::now() > discovery_deadline) {
-      spdlog::error("discovery timed out after {} ms: {} of {} agents' Bsm writers matched",
-                    config_.discovery_timeout.count(), d.bsm_reader.matched(), n);
+      spdlog::error(
+          "discovery timed out after {} ms: {} of {} agents' Bsm writers matched; {} of {} "
+          "recorders record us",
+          config_.discovery_timeout.count(), d.bsm_reader.matched(), n,
+          d.recorders.listed_by(config_.expect_recorders) ? config_.expect_recorders : 0,
+          config_.expect_recorders);
       return 3;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "platoon/dds/convert.hpp"
+#include "platoon/dds/recorder_matches.hpp"
 #include "platoon/dds/wire.hpp"
 
 namespace platoon::launcher {
@@ -27,6 +28,7 @@ struct Recorder::Dds {
         ack_reader(participant, ack_topic, wire::Qos::durable_commands()),
         retained_topic(participant, wire::topic::kRetainedProfileCommand),
         retained_writer(participant, retained_topic, wire::Qos::latest_state()),
+        matches(participant, {state_reader.get(), link_reader.get()}),
         waitset(participant) {
     waitset.attach(state_reader);
     waitset.attach(link_reader);
@@ -47,6 +49,7 @@ struct Recorder::Dds {
   wire::Reader<platoon_wire_ProfileAck> ack_reader;
   wire::Topic<platoon_wire_ProfileCommand> retained_topic;
   wire::Writer<platoon_wire_ProfileCommand> retained_writer;
+  wire::RecorderMatchesPublisher matches;
   wire::WaitSet waitset;
 };
 
@@ -137,6 +140,7 @@ core::RejectionCounters Recorder::agents_rejected() const {
 }
 
 std::size_t Recorder::poll(std::chrono::milliseconds timeout) {
+  dds_->matches.publish_if_changed();
   dds_->waitset.wait(timeout);
   std::size_t taken = 0;
   dds_->state_reader.take_each([&](const platoon_wire_VehicleState& s) {

@@ -33,6 +33,23 @@ std::size_t states_expected(const Recorder& recorder, const ExpectedRecords& exp
   if (!recorder.status() || recorder.status()->absent_steps == 0) return expected.states;
   return expected.states - std::min<std::size_t>(expected.states, recorder.status()->absent_steps);
 }
+
+// The first few (vehicle, step) pairs without a state, for the error message.
+std::string missing_states(const std::vector<core::StateRow>& states, unsigned vehicles,
+                           std::size_t steps) {
+  std::vector<bool> seen(vehicles * steps, false);
+  for (const core::StateRow& row : states) {
+    if (row.vehicle < vehicles && row.step < steps) seen[row.step * vehicles + row.vehicle] = true;
+  }
+  std::string text;
+  std::size_t listed = 0;
+  for (std::size_t i = 0; i < seen.size() && listed < 5; ++i) {
+    if (seen[i]) continue;
+    text +=
+        fmt::format("{}vehicle {} step {}", listed++ == 0 ? "" : ", ", i % vehicles, i / vehicles);
+  }
+  return text;
+}
 }  // namespace
 
 bool recording_complete(const Recorder& recorder, const ExpectedRecords& expected) {
@@ -73,6 +90,10 @@ int finish_recording(Recorder& recorder, const core::Scenario& scenario,
     std::cerr << fmt::format(
         "platoon: run failed: recorded {} of {} vehicle states and {} of {} link events\n",
         recorder.states().size(), expected.states, recorder.links().size(), expected.links);
+    if (recorder.states().size() < expected.states) {
+      std::cerr << "  no state from: "
+                << missing_states(recorder.states(), scenario.vehicles, scenario.steps()) << "\n";
+    }
     return 1;
   }
   const LinkAccounting a = account(recorder.links());

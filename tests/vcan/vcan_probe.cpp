@@ -20,6 +20,7 @@
 #include "platoon/core/channel_world.hpp"
 #include "platoon/core/scenario.hpp"
 #include "platoon/dds/participant.hpp"
+#include "platoon/dds/recorder_matches.hpp"
 #include "platoon/dds/wire.hpp"
 
 namespace can = platoon::can;
@@ -346,6 +347,8 @@ int check_run(unsigned domain, const std::string& scenario_file, unsigned hil, d
   wire::Reader<platoon_wire_VehicleState> states(participant, state_topic, wire::Qos::lossless());
   wire::Topic<platoon_wire_VehicleFeedback> fb_topic(participant, wire::topic::kVehicleFeedback);
   wire::Reader<platoon_wire_VehicleFeedback> feedback(participant, fb_topic, wire::Qos::lossless());
+  // The agents (--expect-recorders 1) wait until their recorder lists them.
+  wire::RecorderMatchesPublisher matches(participant, {states.get()});
   std::map<std::uint32_t, std::map<unsigned, platoon_wire_VehicleState>> by_step;
   std::uint64_t feedback_samples = 0, feedback_counter_bad = 0;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(timeout_s);
@@ -354,6 +357,7 @@ int check_run(unsigned domain, const std::string& scenario_file, unsigned hil, d
     return it != by_step.end() && it->second.size() == scenario.vehicles;
   };
   while (!complete() && std::chrono::steady_clock::now() < deadline) {
+    matches.publish_if_changed();
     states.take_each([&](const platoon_wire_VehicleState& s) { by_step[s.step][s.vehicle] = s; });
     feedback.take_each([&](const platoon_wire_VehicleFeedback& f) {
       if (f.vehicle != hil) return;

@@ -10,6 +10,7 @@
 #include "platoon/core/sample_checks.hpp"
 #include "platoon/core/vehicle_logic.hpp"
 #include "platoon/dds/convert.hpp"
+#include "platoon/dds/recorder_matches.hpp"
 #include "platoon/dds/stop_signal.hpp"
 #include "platoon/dds/wire.hpp"
 
@@ -29,6 +30,7 @@ struct AgentApp::Dds {
         command_writer(participant, command_topic, wire::Qos::stream()),
         rx_topic(participant, wire::topic::rx_frame_for(config.vehicle_id)),
         rx_reader(participant, rx_topic, wire::Qos::lossless()),
+        recorders(participant),
         waitset(participant) {
     waitset.attach(rx_reader);
     if (config.plant == Plant::Can) {
@@ -46,6 +48,7 @@ struct AgentApp::Dds {
   wire::Writer<platoon_wire_AccelCommand> command_writer;
   wire::Topic<platoon_wire_RxFrame> rx_topic;
   wire::Reader<platoon_wire_RxFrame> rx_reader;
+  wire::RecorderListing recorders;
   wire::WaitSet waitset;
   // Plant::Can only.
   std::optional<wire::Topic<platoon_wire_VehicleFeedback>> feedback_topic;
@@ -70,13 +73,21 @@ int AgentApp::run() {
 
   // Our Bsm must reach the emulator, its frames must reach us and our states
   // the recorders before the first step, or step 0 could be lost to discovery.
+  // The recorders say so themselves: our writer matching theirs is no proof
+  // that their readers have matched ours.
   const auto discovery_deadline = Clock::now() + config_.discovery_timeout;
   while (d.bsm_writer.matched() < 1 || d.rx_reader.matched() < 1 ||
-         d.state_writer.matched() < config_.expect_recorders) {
+         d.state_writer.matched() < config_.expect_recorders ||
+         !d.recorders.listed_by(config_.expect_recorders)) {
     if (int sig = dds::stop_signal()) return 128 + sig;
     if (Clock::now() > discovery_deadline) {
-      spdlog::error("vehicle {}: no channel emulator found within {} ms", id,
-                    config_.discovery_timeout.count());
+      if (d.bsm_writer.matched() < 1 || d.rx_reader.matched() < 1) {
+        spdlog::error("vehicle {}: no channel emulator found within {} ms", id,
+                      config_.discovery_timeout.count());
+      } else {
+        spdlog::error("vehicle {}: not every one of the {} recorders records us after {} ms", id,
+                      config_.expect_recorders, config_.discovery_timeout.count());
+      }
       return 3;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

@@ -45,6 +45,10 @@ template <>
 struct TopicTraits<platoon_wire_ProfileAck> {
   static const dds_topic_descriptor_t& descriptor() { return platoon_wire_ProfileAck_desc; }
 };
+template <>
+struct TopicTraits<platoon_wire_RecorderMatches> {
+  static const dds_topic_descriptor_t& descriptor() { return platoon_wire_RecorderMatches_desc; }
+};
 
 namespace topic {
 inline constexpr const char* kBsm = "platoon/Bsm";
@@ -64,6 +68,8 @@ inline constexpr const char* kProfileAck = "platoon/ProfileAck";
 // The run's recorder republishes every accepted command here (transient
 // local), so an emulator that restarts mid-run gets them back.
 inline constexpr const char* kRetainedProfileCommand = "platoon/RetainedProfileCommand";
+// Recorder -> writers of recorded streams: whom its readers have matched.
+inline constexpr const char* kRecorderMatches = "platoon/RecorderMatches";
 }  // namespace topic
 
 // The command id of the sample a recorder writes on the retained topic after

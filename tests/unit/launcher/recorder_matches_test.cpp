@@ -1,0 +1,46 @@
+// A recorder lists the participants whose recorded-stream writers its
+// readers have matched, and a writer waits to be listed: real Cyclone DDS on
+// the loopback-only configuration (domain 191 is this file's).
+#include "platoon/dds/recorder_matches.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <optional>
+
+#include "platoon/launcher/recorder.hpp"
+
+namespace platoon::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+TEST(RecorderMatches, AWriterOfARecordedStreamIsListedAndABystanderIsNot) {
+  constexpr std::uint32_t kDomain = 191;
+  const std::string xml = dds::loopback_config_xml();
+  dds::Participant agent(kDomain, xml);
+  dds::Topic<platoon_wire_VehicleState> state_topic(agent, dds::topic::kVehicleState);
+  dds::Writer<platoon_wire_VehicleState> state_writer(agent, state_topic, dds::Qos::lossless());
+  dds::RecorderListing agent_listing(agent);
+  dds::Participant bystander(kDomain, xml);
+  dds::RecorderListing bystander_listing(bystander);
+
+  EXPECT_TRUE(agent_listing.listed_by(0)) << "nobody expected, nobody to wait for";
+  EXPECT_FALSE(agent_listing.listed_by(1)) << "no recorder yet";
+
+  std::optional<launcher::Recorder> recorder;
+  recorder.emplace(kDomain, xml);
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  bool listed = false;
+  while (!listed && std::chrono::steady_clock::now() < deadline) {
+    recorder->poll(10ms);
+    listed = agent_listing.listed_by(1);
+  }
+  EXPECT_TRUE(listed) << "the recorder's VehicleState reader matched the agent's writer";
+  EXPECT_FALSE(agent_listing.listed_by(2)) << "there is one recorder";
+  for (int i = 0; i < 20; ++i) recorder->poll(10ms);
+  EXPECT_FALSE(bystander_listing.listed_by(1)) << "it writes nothing the recorder records";
+}
+
+}  // namespace
+}  // namespace platoon::test
