@@ -57,7 +57,8 @@ struct EmulatorApp::Dds {
       if (writer.matched() < 1) return false;
     }
     return link_writer.matched() >= expected_recorders &&
-           status_writer.matched() >= expected_recorders && recorders.listed_by(expected_recorders);
+           status_writer.matched() >= expected_recorders &&
+           recorders.recorders_listing_us() >= expected_recorders;
   }
 
   wire::Participant participant;
@@ -375,8 +376,7 @@ int EmulatorApp::run() {
           "discovery timed out after {} ms: {} of {} agents' Bsm writers matched; {} of {} "
           "recorders record us",
           config_.discovery_timeout.count(), d.bsm_reader.matched(), n,
-          d.recorders.listed_by(config_.expect_recorders) ? config_.expect_recorders : 0,
-          config_.expect_recorders);
+          d.recorders.recorders_listing_us(), config_.expect_recorders);
       return 3;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

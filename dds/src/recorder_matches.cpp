@@ -31,8 +31,8 @@ Guid guid_of(dds_entity_t entity) {
 }
 
 std::vector<Guid> matched_writer_participants(dds_entity_t reader) {
-  // The count first, then the handles: a writer may match in between, so
-  // ask again until the buffer was large enough.
+  // The call returns how many writers are matched, filling at most the
+  // buffer's size: grow it and ask again until they fit.
   std::vector<dds_instance_handle_t> handles(8);
   for (;;) {
     const dds_return_t n =
@@ -70,8 +70,7 @@ void RecorderMatchesPublisher::publish_if_changed() {
           "dds_get_subscription_matched_status");
     counts.emplace_back(status.total_count, status.current_count);
   }
-  if (any_published_ && counts == counts_) return;
-  counts_ = std::move(counts);
+  if (published_ && counts == counts_) return;
   std::vector<Guid> all;
   for (dds_entity_t reader : readers_) {
     const std::vector<Guid> matched = matched_writer_participants(reader);
@@ -79,20 +78,21 @@ void RecorderMatchesPublisher::publish_if_changed() {
   }
   std::sort(all.begin(), all.end());
   all.erase(std::unique(all.begin(), all.end()), all.end());
-  if (any_published_ && all == published_) return;
-  std::vector<std::uint8_t> bytes;
-  bytes.reserve(all.size() * sizeof(Guid));
-  for (const Guid& g : all) bytes.insert(bytes.end(), g.begin(), g.end());
-  platoon_wire_RecorderMatches sample{};
-  sample.recorder = self_.data();
-  sample.participants._length = static_cast<std::uint32_t>(bytes.size());
-  sample.participants._maximum = sample.participants._length;
-  sample.participants._buffer = bytes.data();
-  sample.participants._release = false;
-  // Published again on the next poll if this write failed.
-  if (writer_.write(sample) < 0) return;
-  published_ = std::move(all);
-  any_published_ = true;
+  if (!published_ || all != *published_) {
+    std::vector<std::uint8_t> bytes;
+    bytes.reserve(all.size() * sizeof(Guid));
+    for (const Guid& g : all) bytes.insert(bytes.end(), g.begin(), g.end());
+    platoon_wire_RecorderMatches sample{};
+    sample.recorder = self_.data();
+    sample.participants._length = static_cast<std::uint32_t>(bytes.size());
+    sample.participants._maximum = sample.participants._length;
+    sample.participants._buffer = bytes.data();
+    sample.participants._release = false;
+    // The counts stay as they were, so the next call tries again.
+    if (writer_.write(sample) < 0) return;
+    published_ = std::move(all);
+  }
+  counts_ = std::move(counts);
 }
 
 RecorderListing::RecorderListing(const Participant& participant)
@@ -100,7 +100,7 @@ RecorderListing::RecorderListing(const Participant& participant)
       topic_(participant, topic::kRecorderMatches),
       reader_(participant, topic_, Qos::latest_state()) {}
 
-bool RecorderListing::listed_by(unsigned recorders) {
+unsigned RecorderListing::recorders_listing_us() {
   reader_.take_each([&](const platoon_wire_RecorderMatches& m) {
     if (m.recorder == nullptr) return;
     bool listed = false;
@@ -109,9 +109,8 @@ bool RecorderListing::listed_by(unsigned recorders) {
     }
     listed_[m.recorder] = listed;
   });
-  const auto n =
-      std::count_if(listed_.begin(), listed_.end(), [](const auto& e) { return e.second; });
-  return static_cast<unsigned>(n) >= recorders;
+  return static_cast<unsigned>(
+      std::count_if(listed_.begin(), listed_.end(), [](const auto& e) { return e.second; }));
 }
 
 }  // namespace platoon::dds

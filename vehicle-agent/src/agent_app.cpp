@@ -78,15 +78,16 @@ int AgentApp::run() {
   const auto discovery_deadline = Clock::now() + config_.discovery_timeout;
   while (d.bsm_writer.matched() < 1 || d.rx_reader.matched() < 1 ||
          d.state_writer.matched() < config_.expect_recorders ||
-         !d.recorders.listed_by(config_.expect_recorders)) {
+         d.recorders.recorders_listing_us() < config_.expect_recorders) {
     if (int sig = dds::stop_signal()) return 128 + sig;
     if (Clock::now() > discovery_deadline) {
       if (d.bsm_writer.matched() < 1 || d.rx_reader.matched() < 1) {
         spdlog::error("vehicle {}: no channel emulator found within {} ms", id,
                       config_.discovery_timeout.count());
       } else {
-        spdlog::error("vehicle {}: not every one of the {} recorders records us after {} ms", id,
-                      config_.expect_recorders, config_.discovery_timeout.count());
+        spdlog::error("vehicle {}: {} of the {} recorders record us after {} ms", id,
+                      d.recorders.recorders_listing_us(), config_.expect_recorders,
+                      config_.discovery_timeout.count());
       }
       return 3;
     }

@@ -25,21 +25,21 @@ TEST(RecorderMatches, AWriterOfARecordedStreamIsListedAndABystanderIsNot) {
   dds::Participant bystander(kDomain, xml);
   dds::RecorderListing bystander_listing(bystander);
 
-  EXPECT_TRUE(agent_listing.listed_by(0)) << "nobody expected, nobody to wait for";
-  EXPECT_FALSE(agent_listing.listed_by(1)) << "no recorder yet";
+  EXPECT_EQ(agent_listing.recorders_listing_us(), 0u) << "no recorder yet";
 
   std::optional<launcher::Recorder> recorder;
   recorder.emplace(kDomain, xml);
   const auto deadline = std::chrono::steady_clock::now() + 10s;
-  bool listed = false;
-  while (!listed && std::chrono::steady_clock::now() < deadline) {
+  unsigned listing = 0;
+  while (listing == 0 && std::chrono::steady_clock::now() < deadline) {
     recorder->poll(10ms);
-    listed = agent_listing.listed_by(1);
+    listing = agent_listing.recorders_listing_us();
   }
-  EXPECT_TRUE(listed) << "the recorder's VehicleState reader matched the agent's writer";
-  EXPECT_FALSE(agent_listing.listed_by(2)) << "there is one recorder";
+  EXPECT_EQ(listing, 1u) << "the recorder's VehicleState reader matched the agent's writer";
   for (int i = 0; i < 20; ++i) recorder->poll(10ms);
-  EXPECT_FALSE(bystander_listing.listed_by(1)) << "it writes nothing the recorder records";
+  EXPECT_EQ(agent_listing.recorders_listing_us(), 1u) << "there is one recorder";
+  EXPECT_EQ(bystander_listing.recorders_listing_us(), 0u)
+      << "it writes nothing the recorder records";
 }
 
 }  // namespace

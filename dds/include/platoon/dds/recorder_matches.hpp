@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,18 +35,18 @@ class RecorderMatchesPublisher {
   std::vector<dds_entity_t> readers_;
   Topic<platoon_wire_RecorderMatches> topic_;
   Writer<platoon_wire_RecorderMatches> writer_;
-  std::vector<Guid> published_;
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> counts_;  // total, current per reader
-  bool any_published_ = false;
+  std::optional<std::vector<Guid>> published_;  // none before the first write
+  // The readers' (total, current) match counts when published_ was last right.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> counts_;
 };
 
 // A recorded stream's writer's side.
 class RecorderListing {
  public:
   explicit RecorderListing(const Participant& participant);
-  // Whether at least `recorders` recorders list this participant (takes what
-  // arrived since the last call).
-  bool listed_by(unsigned recorders);
+  // How many recorders list this participant (takes what arrived since the
+  // last call).
+  unsigned recorders_listing_us();
 
  private:
   Guid self_;
