@@ -45,6 +45,10 @@ trap cleanup EXIT
 ip netns add "$ns" || { echo "load.sh: cannot make a network namespace (root?)" >&2; exit 1; }
 ip netns exec "$ns" ip link set lo up
 lo=/sys/class/net/lo/statistics
+# The namespace's UDP counters (Udp: line of /proc/net/snmp, which is per
+# namespace): a datagram dropped for a full socket buffer is a DDS sample
+# that waits for a heartbeat, a NACK and a retransmission.
+udp_counters() { ip netns exec "$ns" awk '/^Udp:/ && n++ {print $2, $3, $4, $5, $6}' /proc/net/snmp; }
 echo "load.sh: $(basename "$scenario"), $tries tries, $(date -u +%Y-%m-%dT%H:%MZ), $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg)"
 passed=0
 for ((t = 1; t <= tries; t++)); do
@@ -57,13 +61,18 @@ for ((t = 1; t <= tries; t++)); do
       sleep 0.1
     done ) >"$out/lo.txt" 2>/dev/null &
   sampler=$!
+  udp_before=$(udp_counters)
   ip netns exec "$ns" "$bin/platoon" run "$scenario" --out "$out/run" --domain "$domain" --no-progress \
     >"$out/platoon.log" 2>&1
   rc=$?
   kill "$sampler" 2>/dev/null; wait "$sampler" 2>/dev/null; sampler=""
+  udp_after=$(udp_counters)
   s=$out/run/summary.json p=$out/run/processes.json
   echo "--- try $t/$tries: platoon run exit $rc (load average $(cut -d' ' -f1-3 /proc/loadavg))"
   grep -ho 'tick jitter .*' "$out/run/logs/channel-emulator.log" 2>/dev/null
+  read -r in0 noport0 err0 out0 buf0 <<<"$udp_before"
+  read -r in1 noport1 err1 out1 buf1 <<<"$udp_after"
+  echo "UDP datagrams sent $((out1 - out0)), received $((in1 - in0)), dropped on receive $((err1 - err0)) (socket buffer full $((buf1 - buf0))), to no socket $((noport1 - noport0))"
   if [[ -f $s ]]; then
     su=$(jq .startup_seconds "$s")
     awk -v su="$su" '$1 <= su {p=$2; b=$3} NR==1 {p0=$2; b0=$3} END {printf "discovery traffic (until the first step): %d packets, %.1f MB on loopback\n", p-p0, (b-b0)/1e6}' "$out/lo.txt"

@@ -238,15 +238,20 @@ class EmulatorApp::Session {
     return std::nullopt;
   }
 
-  // Realtime: the wall clock, not the agents, ends a step. It starts with the
-  // first step every agent has reported in: right after discovery a large
-  // platoon's processes are still busy with each other's endpoints, and a
-  // tick missed then would put every agent on its own clock from the start.
+  // Realtime: the wall clock, not the agents, ends a step. It starts once
+  // every agent has answered its first frame, i.e. with the second step
+  // every agent has reported in: right after discovery a large platoon's
+  // processes are still busy with each other's endpoints, and Cyclone holds
+  // the first sample on a newly matched reliable path until the writer's
+  // next heartbeat says where its sequence starts (up to one heartbeat
+  // interval, 100 ms at N = 100). A tick missed then would count the first
+  // frames' wait as deadline misses or put agents on their own clock.
   bool realtime_tick_passed(std::uint32_t k, bool complete, Clock::time_point last_progress) {
     const auto now = Clock::now();
-    if (k == first_step_ && !complete && now - last_progress < options_.discovery_timeout) {
+    const std::uint32_t opening = k - first_step_;  // 0: Bsms sent, 1: frames answered
+    if (opening <= 1 && !complete && now - last_progress < options_.discovery_timeout) {
       (void)d_.waitset.wait(std::chrono::milliseconds(10));
-      start_ = Clock::now() - period_;
+      start_ = Clock::now() - period_ * (opening + 1);  // this step's tick is now
       return false;
     }
     const auto tick = start_ + period_ * (k - first_step_ + 1);

@@ -210,18 +210,25 @@ MetricsAccumulator::MetricsAccumulator(unsigned vehicles, double desired_gap_m)
 MetricsAccumulator::MetricsAccumulator(const MetricsSetup& setup)
     : setup_(setup), followers_(setup.vehicles > 0 ? setup.vehicles - 1 : 0) {
   if (setup.vehicles == 0) throw std::invalid_argument("compute_metrics: no vehicles");
-  for (const LinkId& link : comm_links(setup.controller.topology, setup.vehicles))
+  neighbour_of_.assign(std::size_t{setup.vehicles} * setup.vehicles, kNoLink);
+  for (const LinkId& link : comm_links(setup.controller.topology, setup.vehicles)) {
+    neighbour_of_[std::size_t{link.sender} * setup.vehicles + link.receiver] =
+        static_cast<std::uint32_t>(neighbours_.size());
     neighbours_.push_back(Neighbour{link, std::nullopt, 0});
+  }
 }
 
 void MetricsAccumulator::add_links(std::span<const LinkRow> step_links) {
   links_added_ = true;
+  const unsigned vehicles = setup_.vehicles;
   for (const LinkRow& row : step_links) {
-    if (row.outcome != LinkOutcome::Delivered) continue;
-    for (Neighbour& n : neighbours_)
-      if (n.link.sender == row.sender && n.link.receiver == row.receiver &&
-          (!n.last_delivered || row.step > *n.last_delivered))
-        n.last_delivered = row.step;  // the channel delivers a BSM in the step it was sent
+    if (row.outcome != LinkOutcome::Delivered || row.sender >= vehicles || row.receiver >= vehicles)
+      continue;
+    const std::uint32_t at = neighbour_of_[std::size_t{row.sender} * vehicles + row.receiver];
+    if (at == kNoLink) continue;
+    Neighbour& n = neighbours_[at];
+    if (!n.last_delivered || row.step > *n.last_delivered)
+      n.last_delivered = row.step;  // the channel delivers a BSM in the step it was sent
   }
 }
 

@@ -578,8 +578,9 @@ TEST(Faults, RogueParticipantSamplesAreDroppedCountedAndNeverApplied) {
 
 TEST(Faults, SlowAgentInRealtimeIsCountedAsDeadlineMissAndNobodyWaits) {
   FaultRow fault_row("slow agent (150 ms late every step)", "realtime, 5 vehicles, 3 s",
-                     "its late BSMs are unmodeled deadline misses; the emulator keeps its 100 ms "
-                     "ticks, nobody waits",
+                     "the first two steps wait for everybody (the clock starts then); from the "
+                     "first tick on its late BSMs are unmodeled deadline misses, the emulator "
+                     "keeps its 100 ms ticks, nobody waits",
                      "survived");
   TempDir dir("slow");
   const std::string domain = "130";
@@ -626,13 +627,19 @@ TEST(Faults, SlowAgentInRealtimeIsCountedAsDeadlineMissAndNobodyWaits) {
   EXPECT_EQ(summary["tx"].get<std::uint64_t>(), summary["delivered"].get<std::uint64_t>() +
                                                     summary["erased"].get<std::uint64_t>() +
                                                     unmodeled);
-  std::uint64_t seen = 0;
+  std::uint64_t seen = 0, missed_at_step_2 = 0;
   for (const core::LinkRow& row : core::read_links_csv(dir.path() / "out" / "links.csv")) {
     if (row.outcome != core::LinkOutcome::Unmodeled) continue;
     ++seen;
     EXPECT_EQ(row.sender, 1u) << "only the slow agent's BSMs are late";
     EXPECT_EQ(row.reason, core::LossReason::DeadlineMiss);
+    // The wall clock starts once every agent has answered its first frame:
+    // steps 0 and 1 wait for everybody, step 2 is the first tick.
+    EXPECT_GE(row.step, 2u) << "a deadline miss before the clock started, " << row.sender << "->"
+                            << row.receiver;
+    if (row.step == 2) ++missed_at_step_2;
   }
+  EXPECT_GT(missed_at_step_2, 0u) << "the first tick does not wait for the slow agent";
   EXPECT_EQ(seen, unmodeled);
   EXPECT_NE(read_file(dir.path() / "emulator.log").find("deadline misses"), std::string::npos);
 }

@@ -3,23 +3,23 @@
 namespace platoon::agent {
 
 OwnClock::OwnClock(Clock::duration step_period, bool started, Clock::time_point now)
-    : period_(step_period), started_(started), last_(now) {}
+    : period_(step_period), frames_to_start_(started ? 0 : 2), last_(now) {}
 
 bool OwnClock::on_frame(Clock::time_point now) {
   last_ = now;
-  started_ = true;
+  if (frames_to_start_ > 0) --frames_to_start_;
   const bool resumed = on_own_clock_;
   on_own_clock_ = false;
   return resumed;
 }
 
 bool OwnClock::due(Clock::time_point now) const {
-  // Before the emulator's first frame it may still be discovering the others.
-  return started_ && now - last_ > period_ + period_ / 2;
+  // Before the emulator's second frame it may still wait for the others.
+  return started() && now - last_ > period_ + period_ / 2;
 }
 
 std::optional<OwnClock::Clock::time_point> OwnClock::next_due() const {
-  if (!started_) return std::nullopt;
+  if (!started()) return std::nullopt;
   // due() holds strictly after this instant.
   return last_ + period_ + period_ / 2 + Clock::duration(1);
 }

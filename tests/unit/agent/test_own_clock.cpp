@@ -9,13 +9,17 @@ namespace {
 using namespace std::chrono_literals;
 using T = OwnClock::Clock::time_point;
 
-TEST(OwnClock, NotBeforeTheEmulatorHasStepped) {
+TEST(OwnClock, NotBeforeTheEmulatorsClockRuns) {
   const T t0{};
   OwnClock clock(100ms, false, t0);
   EXPECT_FALSE(clock.due(t0 + 10s)) << "the emulator may still be discovering the others";
   clock.on_frame(t0 + 10s);
-  EXPECT_FALSE(clock.due(t0 + 10s + 150ms));
-  EXPECT_TRUE(clock.due(t0 + 10s + 151ms)) << "1.5 steps without a frame";
+  EXPECT_FALSE(clock.started());
+  EXPECT_FALSE(clock.due(t0 + 12s)) << "its second step waits for every agent's answer";
+  clock.on_frame(t0 + 12s);
+  EXPECT_TRUE(clock.started());
+  EXPECT_FALSE(clock.due(t0 + 12s + 150ms));
+  EXPECT_TRUE(clock.due(t0 + 12s + 151ms)) << "1.5 steps without a frame";
 }
 
 TEST(OwnClock, StepsEveryPeriodUntilFramesComeBack) {
@@ -34,7 +38,9 @@ TEST(OwnClock, StepsEveryPeriodUntilFramesComeBack) {
 TEST(OwnClock, NextDueIsTheFirstInstantDueHolds) {
   const T t0{};
   OwnClock clock(100ms, false, t0);
-  EXPECT_FALSE(clock.next_due()) << "nothing falls due before the emulator has stepped";
+  EXPECT_FALSE(clock.next_due()) << "nothing falls due before the emulator's clock runs";
+  clock.on_frame(t0 - 1s);
+  EXPECT_FALSE(clock.next_due());
   clock.on_frame(t0);
   ASSERT_TRUE(clock.next_due());
   const T due = *clock.next_due();

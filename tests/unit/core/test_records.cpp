@@ -282,6 +282,25 @@ TEST(Metrics, StreamedEqualsBatchOnARun) {
     for (const NeighbourOutage& n : f.without) EXPECT_NEAR(n.share_of_steps, 0.4, 0.104);
 }
 
+// Rows of links that are not comm links (the radar pair, a receiver ahead, a
+// vehicle the run does not have) do not count as BSMs heard.
+TEST(Metrics, RowsOfOtherLinksAreIgnored) {
+  const std::vector<StateRow> rows = {
+      {0, 0, 20.0, 10.0, 0.0, 0.0}, {0, 1, 10.0, 10.0, 0.0, 0.0}, {0, 2, 0.0, 10.0, 0.0, 0.0}};
+  MetricsSetup setup{3, 10.0, 0.1, ControllerParams{}};
+  setup.controller.topology = Topology::APLF;  // comm link 0 -> 2 only
+  const std::vector<LinkRow> links = {
+      {0, 1, 2, 0, LinkOutcome::Delivered, LossReason::None, 0, 10.0, 100, 0},
+      {0, 2, 0, 0, LinkOutcome::Delivered, LossReason::None, 0, 20.0, 100, 0},
+      {0, 7, 2, 0, LinkOutcome::Delivered, LossReason::None, 0, 70.0, 100, 0},
+      {0, 0, 9, 0, LinkOutcome::Delivered, LossReason::None, 0, 90.0, 100, 0},
+  };
+  const PlatoonMetrics m = compute_metrics(rows, links, setup);
+  ASSERT_EQ(m.followers[1].without.size(), 1u);
+  EXPECT_EQ(m.followers[1].without[0].sender, 0u);
+  EXPECT_DOUBLE_EQ(m.followers[1].without[0].share_of_steps, 1.0) << "0 -> 2 was never heard";
+}
+
 TEST(Metrics, IncompleteInputRejected) {
   const std::vector<StateRow> rows = {{0, 0, 0, 0, 0, 0}, {0, 1, 0, 0, 0, 0}, {1, 0, 0, 0, 0, 0}};
   EXPECT_THROW(compute_metrics(rows, 2, 10.0), std::invalid_argument);  // vehicle 1 at step 1

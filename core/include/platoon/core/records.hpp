@@ -137,6 +137,11 @@ class MetricsAccumulator {
   std::size_t spacing_count_ = 0, steps_ = 0;
   std::vector<Follower> followers_;    // index i - 1
   std::vector<Neighbour> neighbours_;  // comm links in bit order
+  // sender * vehicles + receiver -> its index in neighbours_ (or kNoLink):
+  // a step of APLF at N = 100 has 4851 rows for 4851 links, and a search of
+  // the links for each row was most of a recorder's CPU.
+  static constexpr std::uint32_t kNoLink = UINT32_MAX;
+  std::vector<std::uint32_t> neighbour_of_;
   bool links_added_ = false;
 };
 

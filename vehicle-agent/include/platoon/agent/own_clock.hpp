@@ -1,8 +1,10 @@
 #pragma once
-// When a realtime agent steps on its own clock: no RxFrame for 1.5 steps after
-// the emulator has stepped at least once means the emulator is gone (a HIL
-// vehicle keeps driving); frames coming back end it. Time is passed in, so the
-// policy is unit-testable.
+// When a realtime agent steps on its own clock: no RxFrame for 1.5 steps once
+// the emulator's wall clock runs means the emulator is gone (a HIL vehicle
+// keeps driving); frames coming back end it. The emulator's clock runs from
+// its second frame on: it sends the first two steps only when every agent's
+// Bsm is in, which may take longer than a step right after discovery. Time is
+// passed in, so the policy is unit-testable.
 #include <chrono>
 #include <optional>
 
@@ -11,7 +13,7 @@ namespace platoon::agent {
 class OwnClock {
  public:
   using Clock = std::chrono::steady_clock;
-  // `started`: the emulator has stepped already (a rejoining agent).
+  // `started`: the emulator's clock runs already (a rejoining agent).
   OwnClock(Clock::duration step_period, bool started, Clock::time_point now);
 
   // A frame was taken. True when it ends a stretch on the own clock.
@@ -22,12 +24,12 @@ class OwnClock {
   // An own-clock step is due now.
   bool due(Clock::time_point now) const;
   // When the next own-clock step falls due without a frame (nullopt before
-  // the emulator's first frame): the agent sleeps until then, not less.
+  // the emulator's second frame): the agent sleeps until then, not less.
   std::optional<Clock::time_point> next_due() const;
   // One own-clock step was run: the next is due one period later. True when
   // it starts a stretch on the own clock.
   bool stepped();
-  bool started() const { return started_; }
+  bool started() const { return frames_to_start_ == 0; }
   bool on_own_clock() const { return on_own_clock_; }
   // No frame for longer than `timeout`.
   bool silent_for(Clock::time_point now, Clock::duration timeout) const {
@@ -36,7 +38,7 @@ class OwnClock {
 
  private:
   Clock::duration period_;
-  bool started_;
+  int frames_to_start_;  // frames until the emulator's wall clock runs
   bool on_own_clock_ = false;
   Clock::time_point last_;
 };
