@@ -187,16 +187,19 @@ std::vector<ChildProcess> start_children(const RunOptions& options, const ChildB
 
 // Realtime runs answer a 100 ms tick: a busy host must not deschedule the
 // platoon for that long, and the emulator (the clock every agent answers)
-// goes first. Best effort (lowering nice needs privileges).
+// goes first. Every thread of it: Cyclone's receive threads take the Bsms and
+// frames and its event thread sends the heartbeats, and a child started
+// early in a large platoon has them running before it is reniced. Best
+// effort (lowering nice needs privileges).
 void raise_priority(const std::vector<ChildProcess>& children) {
   constexpr int kEmulatorNice = -15, kAgentNice = -10;
   for (const ChildProcess& child : children) {
     const int nice = is_emulator(child) ? kEmulatorNice : kAgentNice;
-    if (setpriority(PRIO_PROCESS, static_cast<id_t>(child.pid()), nice) != 0) {
+    if (const int error = set_nice_of_every_thread(child.pid(), nice); error != 0) {
       std::cerr << fmt::format(
           "[platoon] realtime: cannot raise the priority of {} ({}); "
           "deadline misses are more likely on a busy host\n",
-          child.name(), std::strerror(errno));
+          child.name(), std::strerror(error));
       return;
     }
   }
