@@ -89,10 +89,23 @@
     }));
   }
 
+  // Called from timers and clicks, nobody awaits it: a dashboard gone with
+  // its run must not become an unhandled rejection. The chart keeps the
+  // link's last history and the status line says why it stopped.
   async function showLink(sender, receiver) {
     selected = [sender, receiver];
-    const res = await fetch('api/link?sender=' + sender + '&receiver=' + receiver);
-    if (res.ok) charts.showLink(await res.json());
+    try {
+      const res = await fetch('api/link?sender=' + sender + '&receiver=' + receiver);
+      if (res.ok) charts.showLink(await res.json());
+    } catch (e) {
+      unreachable(e);
+    }
+  }
+
+  function unreachable(e) {
+    const line = $('connection');
+    line.hidden = false;
+    line.textContent = 'cannot reach the dashboard: ' + e;
   }
 
   function render(force) {
@@ -159,7 +172,7 @@
     perf.ready = true;
     source = new EventSource('api/events?after=' + snap.seq);
     source.addEventListener('frame', (ev) => apply(JSON.parse(ev.data), false));
-    source.addEventListener('resync', () => connect());
+    source.addEventListener('resync', () => connect().catch(unreachable));
   }
 
   async function loadProfiles() {
@@ -229,6 +242,6 @@
     });
     $('inject-form').addEventListener('submit', inject);
     loadProfiles();
-    connect().catch((e) => { $('run-status').textContent = 'cannot reach the dashboard: ' + e; });
+    connect().catch(unreachable);
   });
 })();

@@ -14,6 +14,7 @@ const scenario = 'tests/browser/data/browser-live.textproto';
 const out = tempDir('browser-live');
 let run, browser, page, url, token, origin;
 let seenVehicles, seenLinks, injected, snapshot;
+const pageErrors = [];
 
 before(async () => {
   run = platoon(['run', scenario, '--out', out, '--domain', '221', '--no-progress',
@@ -24,7 +25,7 @@ before(async () => {
   browser = await launchBrowser();
   page = await browser.newPage();
   await page.setViewport({width: 1400, height: 1000});
-  page.on('pageerror', (e) => { throw e; });
+  page.on('pageerror', (e) => pageErrors.push(String(e)));
   await page.goto(url);
   await page.waitForFunction(() => window.__dash && window.__dash.ready && window.__dash.frames > 10,
                              {timeout: 20000});
@@ -174,6 +175,13 @@ test('after the run: the page\'s numbers, and the injected link\'s profile colum
     assert.equal(r.profile, expected, 'profile of ' + r.sender + '->' + r.receiver + ' at step ' + r.step);
   }
   assert.ok(links.some((r) => r.profile === String(injected.profile)));
+  // The dashboard is gone with the run: a click on a link (its chart is
+  // fetched) says so on the page and is no page error; the tables stay.
+  await page.click('#links tbody tr');
+  await page.waitForFunction(() => !document.getElementById('connection').hidden, {timeout: 5000});
+  assert.match(await page.$eval('#connection', (e) => e.textContent), /cannot reach the dashboard/);
+  assert.equal(await page.$$eval('#vehicles tbody tr', (rows) => rows.length), 5);
+  assert.deepEqual(pageErrors, [], 'errors on the page during the run and after it');
 });
 
 test('the report of the finished run renders the same charts offline', async () => {

@@ -55,7 +55,8 @@ TEST(ChildProcess, NiceReachesEveryThreadAlreadyRunning) {
     errno = 0;
     const int before = getpriority(PRIO_PROCESS, 0);
     bool ok = set_nice_of_every_thread(getpid(), before + 3) == 0;
-    for (pid_t tid : tids) ok = ok && getpriority(PRIO_PROCESS, static_cast<id_t>(tid)) == before + 3;
+    for (pid_t tid : tids)
+      ok = ok && getpriority(PRIO_PROCESS, static_cast<id_t>(tid)) == before + 3;
     ok = ok && getpriority(PRIO_PROCESS, 0) == before + 3;
     done = true;
     for (std::thread& t : threads) t.join();
