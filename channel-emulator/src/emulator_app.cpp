@@ -256,7 +256,7 @@ class EmulatorApp::Session {
     }
     const auto tick = start_ + period_ * (k - first_step_ + 1);
     if (now >= tick) {
-      jitter_.note(now - tick);
+      jitter_.note(k, now - tick);
       return true;
     }
     // The Bsms wait in the reader until the tick: waking for each of them
