@@ -20,8 +20,11 @@ class TickJitter {
   static constexpr std::size_t kLatest = 5;
 
  private:
-  std::vector<double> late_ms_;
-  std::vector<std::uint32_t> steps_;
+  struct Tick {
+    std::uint32_t step;
+    double late_ms;
+  };
+  std::vector<Tick> ticks_;  // in the order noted
 };
 
 }  // namespace platoon::emulator
