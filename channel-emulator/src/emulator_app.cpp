@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cstring>
 #include <optional>
 #include <thread>
 #include <utility>
@@ -16,6 +17,7 @@
 #include "platoon/emulator/profile_control.hpp"
 #include "platoon/emulator/tick_jitter.hpp"
 #include "platoon/process/exit_code.hpp"
+#include "platoon/process/scheduling.hpp"
 #include "platoon/process/stop_signal.hpp"
 
 namespace platoon::emulator {
@@ -162,6 +164,7 @@ class EmulatorApp::Session {
     if (options_.resume) {
       if (auto rc = restore_retained_profiles()) return *rc;
     }
+    if (realtime_ && options_.clock_priority > 0) serve_the_clock_first();
     start_ = Clock::now();
     for (std::uint32_t k = first_step_; k < steps_; ++k) {
       if (auto rc = collect_bsms(k)) return *rc;
@@ -211,6 +214,20 @@ class EmulatorApp::Session {
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     return std::nullopt;
+  }
+
+  // The realtime ticks are this thread's: under the normal scheduler a tick
+  // that falls while both cores run agents waits for a scheduler decision
+  // (p99 1.4-2.5 ms late at N = 100 on two cores, nice -15 or not).
+  void serve_the_clock_first() {
+    const int priority = static_cast<int>(options_.clock_priority);
+    if (const int error = process::use_fifo_scheduling_for_this_thread(priority); error != 0)
+      spdlog::warn(
+          "--clock-priority {}: cannot use SCHED_FIFO ({}); the clock thread stays "
+          "on the normal scheduler and its ticks may be late under load",
+          priority, std::strerror(error));
+    else
+      spdlog::info("clock thread: SCHED_FIFO priority {}", priority);
   }
 
   // Waits until step k may run: lockstep when every present agent's Bsm(k)

@@ -39,7 +39,11 @@ const process::OptionTable<EmulatorOptions>& emulator_option_table() {
                        return "k must be below K in k/K, got '" + text + "'";
                      return "";
                    },
-                   "k/K")));
+                   "k/K")))
+          .add("--clock-priority", &O::clock_priority,
+               "realtime: run the thread that keeps the clock under SCHED_FIFO at this "
+               "priority (0: the normal scheduler; needs CAP_SYS_NICE, else a warning)",
+               process::checked(CLI::Range(0u, 99u)));
   return table;
 }
 

@@ -1,11 +1,14 @@
 #include "platoon/launcher/process_usage.hpp"
 
+#include <sched.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <string_view>
 #include <system_error>
+#include <vector>
 
 namespace platoon::launcher {
 namespace {
@@ -25,23 +28,40 @@ std::optional<std::uint64_t> status_field(const std::filesystem::path& file,
   return std::nullopt;
 }
 
-// utime + stime of /proc/PID/stat (every thread, also the ended ones), in s.
-std::optional<double> cpu_seconds(const std::filesystem::path& stat_file) {
+// Fields 3..last of a /proc stat file (field n at index n - 3), or empty.
+std::vector<std::string> stat_fields(const std::filesystem::path& stat_file) {
   std::ifstream in(stat_file);
   std::string text;
-  if (!std::getline(in, text)) return std::nullopt;  // one line
+  if (!std::getline(in, text)) return {};  // one line
   // The command name (field 2) is in parentheses and may hold blanks.
   const std::size_t close = text.rfind(')');
-  if (close == std::string::npos) return std::nullopt;
-  std::istringstream fields(text.substr(close + 2));
-  std::string field;
-  // Fields 3.. : utime is field 14, stime 15.
-  double ticks = 0.0;
-  for (int i = 3; i <= 15 && fields >> field; ++i) {
-    if (i >= 14) ticks += std::stod(field);
-  }
+  if (close == std::string::npos || close + 2 > text.size()) return {};
+  std::istringstream in_fields(text.substr(close + 2));
+  std::vector<std::string> fields;
+  for (std::string field; in_fields >> field;) fields.push_back(std::move(field));
+  return fields;
+}
+
+constexpr std::size_t kUtime = 14 - 3, kStime = 15 - 3, kNice = 19 - 3, kPolicy = 41 - 3;
+
+// utime + stime of /proc/PID/stat (every thread, also the ended ones), in s.
+std::optional<double> cpu_seconds(const std::filesystem::path& stat_file) {
+  const std::vector<std::string> fields = stat_fields(stat_file);
+  if (fields.size() <= kStime) return std::nullopt;
   static const double kTicksPerSecond = static_cast<double>(sysconf(_SC_CLK_TCK));
-  return ticks / kTicksPerSecond;
+  return (std::stod(fields[kUtime]) + std::stod(fields[kStime])) / kTicksPerSecond;
+}
+
+// One thread's policy and nice into the process's sample.
+void add_scheduling(const std::filesystem::path& task_stat, ProcessUsage& u) {
+  const std::vector<std::string> fields = stat_fields(task_stat);
+  if (fields.size() <= kPolicy) return;  // gone, or a kernel without the field
+  if (std::stoi(fields[kPolicy]) == SCHED_FIFO) {
+    ++u.fifo_threads;
+    return;
+  }
+  const int nice = std::stoi(fields[kNice]);
+  u.highest_nice = std::max(u.highest_nice.value_or(nice), nice);
 }
 
 }  // namespace
@@ -61,6 +81,7 @@ std::optional<ProcessUsage> sample_usage(pid_t pid) {
           status_field(task.path() / "status", "voluntary_ctxt_switches").value_or(0);
       u.involuntary_switches +=
           status_field(task.path() / "status", "nonvoluntary_ctxt_switches").value_or(0);
+      add_scheduling(task.path() / "stat", u);
     }
     return u;
   } catch (const std::exception&) {
@@ -84,10 +105,15 @@ nlohmann::ordered_json processes_json(const std::vector<ProcessRecord>& processe
                                       std::uint32_t steps) {
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   const auto usage = [](const ProcessUsage& u) {
-    return nlohmann::ordered_json{{"cpu_s", u.cpu_s},
-                                  {"rss_mb", u.rss_mb},
-                                  {"voluntary_switches", u.voluntary_switches},
-                                  {"involuntary_switches", u.involuntary_switches}};
+    nlohmann::ordered_json j{{"cpu_s", u.cpu_s},
+                             {"rss_mb", u.rss_mb},
+                             {"voluntary_switches", u.voluntary_switches},
+                             {"involuntary_switches", u.involuntary_switches}};
+    if (u.highest_nice || u.fifo_threads > 0) {
+      j["fifo_threads"] = u.fifo_threads;
+      if (u.highest_nice) j["highest_nice"] = *u.highest_nice;
+    }
+    return j;
   };
   for (const ProcessRecord& p : processes) {
     nlohmann::ordered_json e{{"name", p.name}, {"pid", p.pid}};

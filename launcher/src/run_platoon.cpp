@@ -187,21 +187,29 @@ std::vector<ChildProcess> start_children(const RunOptions& options, const ChildB
 
 // Realtime runs answer a 100 ms tick: a busy host must not deschedule the
 // platoon for that long, and the emulator (the clock every agent answers)
-// goes first. Every thread of it: Cyclone's receive threads take the Bsms and
-// frames and its event thread sends the heartbeats, and a child started
-// early in a large platoon has them running before it is reniced. Best
-// effort (lowering nice needs privileges).
+// goes first: its clock thread under SCHED_FIFO (--clock-priority, the
+// emulator's own), every other thread of it at nice -15. Every thread:
+// Cyclone's receive threads take the Bsms and frames and its event thread
+// sends the heartbeats, and a child started early in a large platoon has
+// them running before it is reniced. The recorder (this process) at the
+// emulator's nice: at nice 0 behind a hundred agents at -10 it fell behind
+// the emulator's batches, and the clock thread's ticks were late with it
+// (measured at N = 100, README "Load"). Best effort (lowering nice needs
+// privileges).
 void raise_priority(const std::vector<ChildProcess>& children) {
-  constexpr int kEmulatorNice = -15, kAgentNice = -10;
+  constexpr int kEmulatorNice = -15, kAgentNice = -10, kRecorderNice = kEmulatorNice;
+  const auto cannot = [](std::string_view who, int error) {
+    std::cerr << fmt::format(
+        "[platoon] realtime: cannot raise the priority of {} ({}); "
+        "deadline misses are more likely on a busy host\n",
+        who, std::strerror(error));
+  };
+  if (const int error = set_nice_of_every_thread(getpid(), kRecorderNice); error != 0)
+    return cannot("the recorder", error);
   for (const ChildProcess& child : children) {
     const int nice = is_emulator(child) ? kEmulatorNice : kAgentNice;
-    if (const int error = set_nice_of_every_thread(child.pid(), nice); error != 0) {
-      std::cerr << fmt::format(
-          "[platoon] realtime: cannot raise the priority of {} ({}); "
-          "deadline misses are more likely on a busy host\n",
-          child.name(), std::strerror(error));
-      return;
-    }
+    if (const int error = set_nice_of_every_thread(child.pid(), nice); error != 0)
+      return cannot(child.name(), error);
   }
 }
 
@@ -410,6 +418,7 @@ emulator::EmulatorOptions emulator_options_for(const RunOptions& options, std::u
   e.seed = options.seed;
   e.clock = options.clock;
   e.expect_recorders = 1;
+  e.clock_priority = emulator::kRealtimeClockPriority;  // a lockstep emulator has no clock to keep
   if (options.shards > 1) e.shard = emulator::shard_flag(shard, options.shards);
   return e;
 }

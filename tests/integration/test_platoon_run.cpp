@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <iostream>
@@ -332,6 +333,32 @@ TEST(PlatoonRun, RealtimeClockPacesTheRunAndAccountsForEveryBsm) {
   EXPECT_EQ(s["tx"].get<std::uint64_t>(), s["delivered"].get<std::uint64_t>() +
                                               s["erased"].get<std::uint64_t>() +
                                               s["unmodeled_loss"].get<std::uint64_t>());
+  // The clock's thread is served first (SCHED_FIFO) where the privilege is,
+  // and the emulator says why not where it is not.
+  const std::string log = read_file(dir.path() / "out" / "logs" / "channel-emulator.log");
+  if (geteuid() != 0) {
+    EXPECT_NE(log.find("cannot use SCHED_FIFO"), std::string::npos) << log;
+    return;
+  }
+  EXPECT_NE(log.find("clock thread: SCHED_FIFO priority 10"), std::string::npos) << log;
+  // Every other thread of the run at its nice, as sampled at the first step.
+  const nlohmann::json processes =
+      nlohmann::json::parse(read_file(dir.path() / "out" / "processes.json"));
+  ASSERT_FALSE(processes.empty());
+  for (const nlohmann::json& p : processes) {
+    const std::string name = p["name"];
+    const nlohmann::json& at_start = p["at_start"];
+    if (name == "channel-emulator") {
+      EXPECT_EQ(at_start["fifo_threads"], 1) << "only the clock thread";
+      EXPECT_EQ(at_start["highest_nice"], -15) << name;
+    } else if (name.starts_with("vehicle-agent")) {
+      EXPECT_EQ(at_start["fifo_threads"], 0) << name;
+      EXPECT_EQ(at_start["highest_nice"], -10) << name;
+    } else {
+      EXPECT_EQ(name, "platoon (recorder)");
+      EXPECT_EQ(at_start["highest_nice"], -15) << "the recorder keeps up with the emulator";
+    }
+  }
 }
 
 }  // namespace

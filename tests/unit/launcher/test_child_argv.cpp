@@ -34,6 +34,8 @@ TEST(ChildArgv, EveryChildGetsTheRunsOverridesDomainAndConfiguration) {
   EXPECT_EQ(e.dds.domain_id, 42u);
   EXPECT_EQ(e.dds.config_file, xml);
   EXPECT_EQ(e.expect_recorders, 1u);
+  EXPECT_EQ(e.clock_priority, emulator::kRealtimeClockPriority)
+      << "the realtime clock's thread runs under SCHED_FIFO";
   EXPECT_TRUE(e.scenario_file.is_absolute());
   for (unsigned i = 0; i < 3; ++i) {
     const agent::AgentOptions a =

@@ -37,7 +37,17 @@ struct EmulatorOptions {
   // its block of vehicle ids (core::shard_receivers); every shard reads
   // every Bsm and runs the whole world. Empty: the only emulator.
   std::string shard;
+  // Realtime: the SCHED_FIFO priority (1..99) of the thread that keeps the
+  // clock, set once the DDS threads exist (they keep the normal scheduler);
+  // 0: the normal scheduler. Without the privilege the emulator says so and
+  // runs on. `platoon run` asks for kRealtimeClockPriority.
+  unsigned clock_priority = 0;
 };
+
+// What `platoon run` gives a realtime emulator's clock thread: above every
+// thread of the normal scheduler, far below the kernel's own (threaded
+// interrupts run at 50).
+inline constexpr unsigned kRealtimeClockPriority = 10;
 
 // Which shard the options name: {0, 1} without --shard. ConfigError naming
 // --shard when it is not k/K with k < K <= vehicles.

@@ -1,6 +1,7 @@
 #pragma once
 // What each process of a run cost: CPU, resident memory and how often its
-// threads slept and woke (voluntary context switches), sampled from /proc
+// threads slept and woke (voluntary context switches) and how they are
+// scheduled, sampled from /proc
 // while it runs and taken from wait4's rusage when it ends. The launcher
 // writes them to DIR/processes.json (bench-platoon and bench/faults/load.sh
 // report them); a benchmark divides by the steps.
@@ -21,6 +22,11 @@ struct ProcessUsage {
   double rss_mb = 0.0;                     // resident now (a sample) or at most (rusage)
   std::uint64_t voluntary_switches = 0;    // a thread blocked and was woken
   std::uint64_t involuntary_switches = 0;  // a thread was preempted
+  // How its threads are scheduled (a /proc sample only): how many run under
+  // SCHED_FIFO, and the highest nice value among the others (the thread
+  // that a renice of the process would have missed).
+  unsigned fifo_threads = 0;
+  std::optional<int> highest_nice;
 };
 
 // /proc/PID: the sum over its threads. nullopt when the process is gone.
