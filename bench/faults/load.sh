@@ -5,7 +5,8 @@
 # the run's alone. Reports, per try: start-up, the discovery traffic (packets
 # and bytes on the namespace's loopback until the first step), the
 # emulator's tick jitter (how late each 100 ms tick was served), unmodeled
-# losses, absent and own-clock steps, and CPU, wakeups and RSS per process
+# losses, absent and own-clock steps, and CPU, wakeups, RSS and scheduling
+# (SCHED_FIFO threads, highest nice) per process
 # (DIR/processes.json of the run); --check makes each try a pass/fail check
 # (no unmodeled loss, nobody absent, exact accounting, no own-clock step).
 #
@@ -83,7 +84,7 @@ for ((t = 1; t <= tries; t++)); do
     jq -r '
       def per(name): map(select(.name | startswith(name)));
       def mean(f): map(f | select(. != null)) | if length > 0 then add / length else 0 end;
-      def row($what; xs): "\($what): CPU \(xs | mean(.stepping.cpu_ms_per_step) * 100 | round / 100) ms/step, wakeups \(xs | mean(.stepping.wakeups_per_step) * 10 | round / 10)/step, RSS start \(xs | mean(.at_start.rss_mb) * 10 | round / 10) MB end \(xs | mean(.at_end.rss_mb) * 10 | round / 10) MB peak \(xs | map(.total.rss_mb // 0) | max * 10 | round / 10) MB";
+      def row($what; xs): "\($what): CPU \(xs | mean(.stepping.cpu_ms_per_step) * 100 | round / 100) ms/step, wakeups \(xs | mean(.stepping.wakeups_per_step) * 10 | round / 10)/step, RSS start \(xs | mean(.at_start.rss_mb) * 10 | round / 10) MB end \(xs | mean(.at_end.rss_mb) * 10 | round / 10) MB peak \(xs | map(.total.rss_mb // 0) | max * 10 | round / 10) MB, SCHED_FIFO threads \(xs | map(.at_start.fifo_threads // 0) | max), highest nice \(xs | map(.at_start.highest_nice // 0) | max)";
       row("emulator"; per("channel-emulator")), row("recorder"; per("platoon")), row("agents (mean)"; per("vehicle-agent"))' "$p"
   fi
   ok=1

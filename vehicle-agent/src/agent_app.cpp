@@ -3,6 +3,8 @@
 #include <spdlog/spdlog.h>
 
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
 #include <optional>
 #include <thread>
 #include <utility>
@@ -12,6 +14,7 @@
 #include "platoon/core/sample_checks.hpp"
 #include "platoon/core/vehicle_logic.hpp"
 #include "platoon/dds/convert.hpp"
+#include "platoon/dds/listener.hpp"
 #include "platoon/dds/recorder_matches.hpp"
 #include "platoon/dds/wire.hpp"
 #include "platoon/process/exit_code.hpp"
@@ -120,17 +123,14 @@ class AgentApp::Session {
     }
     bsm_readers_seen_ = d_.bsm_writer.total_matched();
     clock_.heard(Clock::now());
-    while (!done()) {
-      resend_to_a_new_emulator();
-      take_frames();
-      if (done()) break;
-      if (auto rc = check_alive()) return *rc;
-      if (step_on_own_clock_if_due()) continue;
-      if (auto rc = check_frame_timeout()) return *rc;
-      wait_for_a_frame();
-    }
-    return finish();
+    const std::optional<int> rc = step_on_frames();
+    return rc ? *rc : finish();
   }
+
+  // Nothing of the session runs on Cyclone's thread any more once it is gone.
+  ~Session() { (void)dds_set_listener(d_.rx_reader.get(), nullptr); }
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
 
  private:
   bool done() const { return vehicle_.step() >= steps_; }
@@ -291,14 +291,52 @@ class AgentApp::Session {
     return true;
   }
 
-  // Until a frame arrives, the next own-clock step falls due (realtime), or
-  // 100 ms pass (the stop signal, the HIL feedback, a new emulator): one
-  // wakeup per step in a run that keeps time, not one per poll.
-  void wait_for_a_frame() {
+  // The steps run where the frames arrive: on Cyclone's receive thread, in
+  // the reader's listener, which takes the frame, steps and writes. Handing
+  // each frame to this thread through the waitset cost two context switches
+  // and about four futex calls a step, a third of an agent's CPU in
+  // lockstep (bench-platoon, README "Performance"). This thread keeps
+  // the rest: the own clock, a new emulator, the HIL feedback, the stop
+  // signal and the frame timeout, waking when the next own-clock step falls
+  // due or every 100 ms. `mutex_` keeps the two apart; neither holds it
+  // while waiting on the other.
+  std::optional<int> step_on_frames() {
+    std::unique_lock lock(mutex_);
+    listening_ = true;
+    lock.unlock();
+    wire::Listener listener(this);
+    listener.on_data_available(&Session::on_frames);
+    d_.rx_reader.set_listener(&listener);
+    lock.lock();
+    take_frames();  // what came before the listener, which is called for new data only
+    std::optional<int> rc;
+    while (!done() && !rc) {
+      resend_to_a_new_emulator();
+      if ((rc = check_alive())) break;
+      if (step_on_own_clock_if_due()) continue;
+      if ((rc = check_frame_timeout())) break;
+      wake_.wait_until(lock, next_watch());
+    }
+    listening_ = false;
+    lock.unlock();
+    d_.rx_reader.set_listener(nullptr);  // waits for a callback still running
+    return rc;
+  }
+
+  static void on_frames(dds_entity_t /*reader*/, void* arg) {
+    Session& session = *static_cast<Session*>(arg);
+    const std::lock_guard lock(session.mutex_);
+    if (!session.listening_) return;
+    session.take_frames();
+    if (session.done()) session.wake_.notify_one();
+  }
+
+  // When the watch looks again: the next own-clock step (realtime), or in
+  // 100 ms (the stop signal, the HIL feedback, a new emulator).
+  Clock::time_point next_watch() const {
     auto until = Clock::now() + std::chrono::milliseconds(100);
     if (const auto due = clock_.next_due(); realtime_ && due) until = std::min(until, *due);
-    const auto wait = until - Clock::now();
-    if (wait > Clock::duration::zero()) (void)d_.waitset.wait(wait);
+    return until;
   }
 
   std::optional<int> check_frame_timeout() {
@@ -412,6 +450,10 @@ class AgentApp::Session {
   std::uint32_t bsm_readers_seen_ = 0;
   std::uint64_t write_errors_ = 0, own_clock_steps_ = 0, late_frames_ = 0;
   core::RejectionCounters rejected_;
+  // Between the listener (Cyclone's receive thread) and this thread's watch.
+  std::mutex mutex_;
+  std::condition_variable wake_;  // the last step is done
+  bool listening_ = false;        // the listener steps; false: it takes nothing
 };
 
 AgentApp::AgentApp(AgentOptions options)

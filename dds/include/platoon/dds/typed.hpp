@@ -116,6 +116,14 @@ class Reader {
     }
   }
 
+  // Installs `listener` on the reader from now on (nullptr: removes it).
+  // Cyclone copies it, and it returns only once no callback of the old one
+  // is running, so after set_listener(nullptr) none runs any more.
+  void set_listener(const Listener* listener) {
+    check(dds_set_listener(entity_.get(), listener != nullptr ? listener->get() : nullptr),
+          "dds_set_listener");
+  }
+
   // Number of writers currently matched.
   uint32_t matched() const {
     dds_subscription_matched_status_t status{};
