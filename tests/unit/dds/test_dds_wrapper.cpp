@@ -2,7 +2,9 @@
 // loopback-only configuration (domain ids 150-159 are this file's).
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <thread>
+#include <vector>
 
 #include "platoon/dds/convert.hpp"
 #include "platoon/dds/wire.hpp"
@@ -132,6 +134,49 @@ TEST(DdsTyped, TransientLocalGivesTheLastSampleToALateReader) {
   ASSERT_TRUE(got);
   EXPECT_EQ(got->phase, platoon_wire_PHASE_FINISHED);
   EXPECT_EQ(got->step, 9u);
+}
+
+// What vehicle-agent relies on: a listener installed on a reader that
+// already exists is called for data written after it, and once removed it
+// is not called again.
+TEST(DdsTyped, ListenerSetOnAnExistingReaderSeesNewDataUntilRemoved) {
+  Participant participant(156, loopback_config_xml());
+  Topic<platoon_wire_Bsm> topic(participant, topics::Bsm::name());
+  Reader<platoon_wire_Bsm> reader(participant, topic, Qos::lossless());
+  Writer<platoon_wire_Bsm> writer(participant, topic, Qos::lossless());
+  for (int i = 0; i < 200 && writer.matched() < 1; ++i) std::this_thread::sleep_for(5ms);
+  ASSERT_EQ(writer.matched(), 1u);
+
+  struct Seen {
+    explicit Seen(Reader<platoon_wire_Bsm>& r) : reader(r) {}
+    Reader<platoon_wire_Bsm>& reader;
+    std::atomic<int> calls{0};
+    std::vector<std::uint32_t> seqs;  // written by the callback only
+  } seen(reader);
+  Listener listener(&seen);
+  listener.on_data_available([](dds_entity_t, void* arg) {
+    Seen& s = *static_cast<Seen*>(arg);
+    (void)s.reader.take_each([&](const platoon_wire_Bsm& b) { s.seqs.push_back(b.seq); });
+    ++s.calls;
+  });
+  reader.set_listener(&listener);
+  const auto write = [&](std::uint32_t k) {
+    ASSERT_EQ(writer.write(to_wire(core::BsmInfo{2, k, 1.0, 2.0, 0.0}, 0.1)), DDS_RETCODE_OK);
+  };
+  write(1);
+  write(2);
+  for (int i = 0; i < 200 && seen.calls < 2; ++i) std::this_thread::sleep_for(5ms);
+  ASSERT_GE(seen.calls.load(), 1);
+  reader.set_listener(nullptr);  // returns once no callback runs
+  EXPECT_EQ(seen.seqs, (std::vector<std::uint32_t>{1, 2})) << "taken in the callback, in order";
+
+  const int calls = seen.calls;
+  write(3);
+  std::this_thread::sleep_for(50ms);
+  EXPECT_EQ(seen.calls.load(), calls) << "no callback after the listener was removed";
+  std::vector<std::uint32_t> left;
+  EXPECT_EQ(reader.take_each([&](const platoon_wire_Bsm& b) { left.push_back(b.seq); }), 1);
+  EXPECT_EQ(left, (std::vector<std::uint32_t>{3})) << "the sample waits in the reader";
 }
 
 TEST(DdsConvert, LinkAndStateRowsRoundTrip) {
