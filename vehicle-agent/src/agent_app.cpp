@@ -294,8 +294,8 @@ class AgentApp::Session {
   // The steps run where the frames arrive: on Cyclone's receive thread, in
   // the reader's listener, which takes the frame, steps and writes. Handing
   // each frame to this thread through the waitset cost two context switches
-  // and about four futex calls a step, a third of an agent's CPU in
-  // lockstep (bench-platoon, README "Performance"). This thread keeps
+  // and about four futex calls a step, a third to a half of an agent's CPU
+  // in lockstep (bench-platoon, README "Performance"). This thread keeps
   // the rest: the own clock, a new emulator, the HIL feedback, the stop
   // signal and the frame timeout, waking when the next own-clock step falls
   // due or every 100 ms. `mutex_` keeps the two apart; neither holds it
