@@ -14,6 +14,13 @@ namespace {
 
 using namespace std::chrono_literals;
 
+// Discovery inside one process still takes a moment: up to a second for the
+// writer to match its reader.
+template <class T>
+void wait_until_matched(const Writer<T>& writer) {
+  for (int i = 0; i < 200 && writer.matched() < 1; ++i) std::this_thread::sleep_for(5ms);
+}
+
 TEST(DdsCheck, PassesValidCodesAndThrowsWithContextOnErrors) {
   EXPECT_EQ(check(5, "anything"), 5);
   try {
@@ -65,7 +72,7 @@ TEST(DdsTyped, WriterToReaderRoundTripWithWaitSet) {
   Writer<platoon_wire_RxFrame> writer(participant, topic, Qos::lossless());
   WaitSet waitset(participant);
   waitset.attach(reader);
-  for (int i = 0; i < 200 && writer.matched() < 1; ++i) std::this_thread::sleep_for(5ms);
+  wait_until_matched(writer);
   ASSERT_EQ(writer.matched(), 1u);
   ASSERT_EQ(reader.matched(), 1u);
 
@@ -102,7 +109,7 @@ TEST(DdsTyped, TakeEachDrainsMoreThanOneBatch) {
   Topic<platoon_wire_Bsm> topic(participant, topics::Bsm::name());
   Reader<platoon_wire_Bsm> reader(participant, topic, Qos::lossless());
   Writer<platoon_wire_Bsm> writer(participant, topic, Qos::lossless());
-  for (int i = 0; i < 200 && writer.matched() < 1; ++i) std::this_thread::sleep_for(5ms);
+  wait_until_matched(writer);
   for (std::uint32_t k = 0; k < 150; ++k) {
     ASSERT_EQ(writer.write(to_wire(core::BsmInfo{7, k, 1.0 * k, 2.0, 0.0}, 0.1)), DDS_RETCODE_OK);
   }
@@ -144,7 +151,7 @@ TEST(DdsTyped, ListenerSetOnAnExistingReaderSeesNewDataUntilRemoved) {
   Topic<platoon_wire_Bsm> topic(participant, topics::Bsm::name());
   Reader<platoon_wire_Bsm> reader(participant, topic, Qos::lossless());
   Writer<platoon_wire_Bsm> writer(participant, topic, Qos::lossless());
-  for (int i = 0; i < 200 && writer.matched() < 1; ++i) std::this_thread::sleep_for(5ms);
+  wait_until_matched(writer);
   ASSERT_EQ(writer.matched(), 1u);
 
   struct Seen {

@@ -4,7 +4,6 @@
 #include <unistd.h>
 
 #include <atomic>
-#include <cerrno>
 #include <thread>
 
 #include "platoon/launcher/process_usage.hpp"

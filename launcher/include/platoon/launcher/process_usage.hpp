@@ -1,10 +1,10 @@
 #pragma once
 // What each process of a run cost: CPU, resident memory and how often its
-// threads slept and woke (voluntary context switches) and how they are
-// scheduled, sampled from /proc
-// while it runs and taken from wait4's rusage when it ends. The launcher
-// writes them to DIR/processes.json (bench-platoon and bench/faults/load.sh
-// report them); a benchmark divides by the steps.
+// threads slept and woke (voluntary context switches), and how its threads
+// are scheduled. Sampled from /proc while it runs and taken from wait4's
+// rusage when it ends. The launcher writes them to DIR/processes.json
+// (bench-platoon and bench/faults/load.sh report them); a benchmark divides
+// by the steps.
 #include <sys/resource.h>
 #include <sys/types.h>
 
