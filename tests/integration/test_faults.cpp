@@ -96,6 +96,20 @@ struct Platoon {
   nlohmann::json summary() const {
     return nlohmann::json::parse(read_file(out() / "summary.json"));
   }
+  // A lockstep run goes as fast as the machine does, so "well into the run"
+  // is a number of steps, read from the recorder's checkpoint (written once
+  // a second, by rename), not a time.
+  bool wait_for_recorded_steps(std::uint64_t steps, std::chrono::seconds limit) const {
+    const auto deadline = std::chrono::steady_clock::now() + limit;
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (std::filesystem::exists(out() / "summary.json") &&
+          summary()["recording"]["steps_recorded"].get<std::uint64_t>() >= steps) {
+        return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return false;
+  }
 
   std::filesystem::path dir_;
   std::string scenario_, domain_;
@@ -160,7 +174,7 @@ TEST(Faults, KilledAgentIsAbsentAfterOneSecondOthersContinueAndItRejoins) {
   TempDir dir("kill-rejoin");
   const std::string scenario = data("long-lockstep.textproto").string();
   Platoon p(dir, scenario, "131");
-  std::this_thread::sleep_for(3s);  // discovery and well into the run
+  ASSERT_TRUE(p.wait_for_recorded_steps(1000, 60s)) << read_file(p.log("record"));
   ASSERT_FALSE(p.emulator->poll()) << "the run ended before the kill";
   ASSERT_EQ(kill(p.agents[2].pid(), SIGKILL), 0);
   ASSERT_TRUE(wait_exit(p.agents[2], 5s));
@@ -356,7 +370,11 @@ TEST_P(RecordKilledAgentTest, TheRecordingCompletesWithEveryPublishedState) {
   const core::Scenario sc = core::load_scenario(scenario);
   const std::string domain = std::to_string(136 + (realtime ? 1 : 0) + (c.rejoin ? 2 : 0));
   Platoon p(dir, scenario, domain);
-  std::this_thread::sleep_for(realtime ? 4s : 3s);
+  if (realtime) {
+    std::this_thread::sleep_for(4s);
+  } else {
+    ASSERT_TRUE(p.wait_for_recorded_steps(1000, 60s)) << read_file(p.log("record"));
+  }
   ASSERT_FALSE(p.emulator->poll()) << "the run ended before the kill";
   ASSERT_EQ(kill(p.agents[2].pid(), SIGKILL), 0);
   ASSERT_TRUE(wait_exit(p.agents[2], 5s));
@@ -391,7 +409,25 @@ TEST_P(RecordKilledAgentTest, TheRecordingCompletesWithEveryPublishedState) {
   if (c.rejoin) {
     EXPECT_EQ(last_of_2, sc.steps() - 1) << "the rejoined agent ran to the end";
   } else {
-    EXPECT_LT(last_of_2, sc.steps() / 2) << "nothing of vehicle 2 after the kill";
+    // Where the kill fell depends on the machine's speed (a lockstep step
+    // takes a fraction of a millisecond), so the absence the emulator
+    // recorded says where it was: nothing of vehicle 2 after it, and it
+    // lasts to the end of the run.
+    std::set<std::uint32_t> absent_steps;
+    for (const core::LinkRow& r : links) {
+      if (r.outcome == core::LinkOutcome::Absent && r.sender == 2) absent_steps.insert(r.step);
+    }
+    ASSERT_FALSE(absent_steps.empty());
+    const std::uint32_t first_absent = *absent_steps.begin();
+    std::cout << "vehicle 2's last state at step " << last_of_2 << ", absent from step "
+              << first_absent << " of " << sc.steps() << "\n";
+    EXPECT_GT(first_absent, last_of_2) << "nothing of vehicle 2 after the kill";
+    EXPECT_EQ(absent_steps.size(), sc.steps() - first_absent) << "absent to the end";
+    if (!realtime) {
+      // Absent from the step after its last state, or one later when it died
+      // between its Bsm and its state (see the rejoin test above).
+      EXPECT_LE(first_absent, last_of_2 + 2u);
+    }
   }
   if (!realtime) {
     EXPECT_EQ(count(s, "unmodeled_loss"), 0u) << "lockstep: nothing unmodeled";
@@ -416,7 +452,8 @@ INSTANTIATE_TEST_SUITE_P(BothClocks, RecordKilledAgentTest,
 // it went.
 TEST(Faults, KilledRecorderLeavesWholeStepsAndASummarySayingHowFar) {
   FaultRow fault_row("recorder killed (SIGKILL) mid-run",
-                     "lockstep, 5 vehicles under `platoon record`; kill the recorder after 3 s",
+                     "lockstep, 5 vehicles under `platoon record`; kill the recorder once its "
+                     "checkpoint shows 1000 steps",
                      "states.csv and links.csv end with whole steps from step 0 on; "
                      "summary.json (its last checkpoint) says incomplete, how many steps, and "
                      "accounts for exactly the link rows of those steps",
@@ -425,7 +462,7 @@ TEST(Faults, KilledRecorderLeavesWholeStepsAndASummarySayingHowFar) {
   const std::string scenario = data("long-lockstep.textproto").string();
   const core::Scenario sc = core::load_scenario(scenario);
   Platoon p(dir, scenario, "134");
-  std::this_thread::sleep_for(3s);
+  ASSERT_TRUE(p.wait_for_recorded_steps(1000, 60s)) << read_file(p.log("record"));
   ASSERT_FALSE(p.emulator->poll()) << "the run ended before the kill";
   ASSERT_FALSE(p.recorder->poll()) << read_file(p.log("record"));
   ASSERT_EQ(kill(p.recorder->pid(), SIGKILL), 0);
