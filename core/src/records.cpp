@@ -1,11 +1,13 @@
 #include "platoon/core/records.hpp"
 
+#include <fmt/compile.h>
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <optional>
@@ -142,16 +144,36 @@ std::string links_csv_header() {
   return kLinksHeader;
 }
 
-std::string format_state_row(const StateRow& row) {
-  return fmt::format("{},{},{:.6f},{:.6f},{:.6f},{:.6f}", row.step, row.vehicle, row.x_m, row.v_mps,
-                     row.a_mps2, row.u_mps2);
+// FMT_COMPILE parses each format once, at compile time; the rows are the
+// same bytes as fmt::format gives.
+void append_state_line(std::string& out, const StateRow& row) {
+  fmt::format_to(std::back_inserter(out), FMT_COMPILE("{},{},{:.6f},{:.6f},{:.6f},{:.6f}\n"),
+                 row.step, row.vehicle, row.x_m, row.v_mps, row.a_mps2, row.u_mps2);
 }
 
+void append_link_line(std::string& out, const LinkRow& row) {
+  fmt::format_to(std::back_inserter(out), FMT_COMPILE("{},{},{},{},{},{},{},{:.6f},{},{}\n"),
+                 row.step, row.sender, row.receiver, row.seq, to_string(row.outcome),
+                 to_string(row.reason), static_cast<unsigned>(row.ipg_state), row.distance_m,
+                 row.itt_ms, row.profile_id);
+}
+
+namespace {
+// One line without its '\n'.
+template <class Row>
+std::string line_of(void (*append)(std::string&, const Row&), const Row& row) {
+  std::string line;
+  append(line, row);
+  line.pop_back();
+  return line;
+}
+}  // namespace
+
+std::string format_state_row(const StateRow& row) {
+  return line_of(append_state_line, row);
+}
 std::string format_link_row(const LinkRow& row) {
-  return fmt::format("{},{},{},{},{},{},{},{:.6f},{},{}", row.step, row.sender, row.receiver,
-                     row.seq, to_string(row.outcome), to_string(row.reason),
-                     static_cast<unsigned>(row.ipg_state), row.distance_m, row.itt_ms,
-                     row.profile_id);
+  return line_of(append_link_line, row);
 }
 
 void write_states_csv(const std::filesystem::path& file, std::vector<StateRow> rows) {
@@ -159,7 +181,7 @@ void write_states_csv(const std::filesystem::path& file, std::vector<StateRow> r
     return std::tie(a.step, a.vehicle) < std::tie(b.step, b.vehicle);
   });
   std::string text = states_csv_header() + "\n";
-  for (const StateRow& row : rows) text += format_state_row(row) + "\n";
+  for (const StateRow& row : rows) append_state_line(text, row);
   write_file(file, text);
 }
 
@@ -168,7 +190,7 @@ void write_links_csv(const std::filesystem::path& file, std::vector<LinkRow> row
     return std::tie(a.step, a.receiver, a.sender) < std::tie(b.step, b.receiver, b.sender);
   });
   std::string text = links_csv_header() + "\n";
-  for (const LinkRow& row : rows) text += format_link_row(row) + "\n";
+  for (const LinkRow& row : rows) append_link_line(text, row);
   write_file(file, text);
 }
 

@@ -275,6 +275,11 @@ class Supervisor {
         failure_ = fmt::format("stopped by signal {}", sig);
         return process::exit_code_for_signal(sig);
       }
+      // The recorder wakes once or twice a step, which in lockstep is a
+      // fraction of a millisecond; a wait4 for each of N + 1 children at
+      // every wake-up was a third of its system time at N = 50.
+      if (SteadyClock::now() < next_child_poll_) continue;
+      next_child_poll_ = SteadyClock::now() + kChildPollPeriod;
       const std::optional<bool> all_done = poll_children();
       if (!all_done) return exit_code(ExitCode::Failed);
       poll_observer();
@@ -356,6 +361,8 @@ class Supervisor {
   Progress progress_;
   std::string failure_;
   bool sampled_start_ = false, sampled_end_ = false;
+  static constexpr std::chrono::milliseconds kChildPollPeriod{20};
+  SteadyClock::time_point next_child_poll_{};
   std::vector<ProcessRecord> processes_;  // [0] the launcher, then the children
 };
 

@@ -38,7 +38,11 @@ struct Recorder::Dds {
       matches.emplace(participant,
                       std::vector<dds_entity_t>{state_reader.get(), link_reader.get()});
     }
-    waitset.attach(state_reader);
+    // States do not wake the recorder (until wake_on_states): N of them
+    // arrive each step, each a wake-up of its own. The batches wake it: an
+    // agent publishes its state of step k before its Bsm of step k + 1, so
+    // the batch of step k + 1 finds them in. While an emulator is gone the
+    // poll's timeout takes them.
     waitset.attach(link_reader);
     waitset.attach(status_reader);
     waitset.attach(command_reader);
@@ -213,6 +217,12 @@ std::size_t Recorder::poll(std::chrono::milliseconds timeout, RecorderSink& sink
   take_answers(sink, taken);
   retain_accepted();
   return taken;
+}
+
+void Recorder::wake_on_states() {
+  if (states_wake_) return;
+  dds_->waitset.attach(dds_->state_reader);
+  states_wake_ = true;
 }
 
 void Recorder::take_states(RecorderSink& sink, std::size_t& taken) {

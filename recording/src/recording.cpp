@@ -61,7 +61,10 @@ std::size_t Recording::poll(std::chrono::milliseconds timeout) {
   const auto now = SteadyClock::now();
   if (taken > 0 && !first_sample_) first_sample_ = now;
   assembler_.release([&](const ReleasedStep& s) { files_.add_step(s.states, s.links); }, false);
-  if (!last_step_ && assembler_.decided() == scenario_.steps()) last_step_ = now;
+  if (!last_step_ && assembler_.decided() == scenario_.steps()) {
+    last_step_ = now;
+    recorder_.wake_on_states();  // the last step's states come with no batch after them
+  }
   if (now >= next_checkpoint_) {
     checkpoint();
     next_checkpoint_ = now + std::chrono::seconds(1);

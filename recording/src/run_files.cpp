@@ -56,9 +56,9 @@ RunFiles::RunFiles(const std::filesystem::path& out_dir, const core::Scenario& s
 
 void RunFiles::add_step(std::span<const core::StateRow> states,
                         std::span<const core::LinkRow> links) {
-  for (const core::StateRow& row : states) (pending_states_ += core::format_state_row(row)) += '\n';
+  for (const core::StateRow& row : states) core::append_state_line(pending_states_, row);
   for (const core::LinkRow& row : links) {
-    (pending_links_ += core::format_link_row(row)) += '\n';
+    core::append_link_line(pending_links_, row);
     accounting_.add(row);
     itt_[row.sender].add(row.itt_ms);
   }

@@ -1,3 +1,4 @@
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -73,6 +74,27 @@ TEST(RecordsFormat, HeadersAndRows) {
       format_link_row({8, 1, 3, 9, LinkOutcome::Unmodeled, LossReason::DeadlineMiss, 0, 1, 240, 3}),
       "8,1,3,9,unmodeled,deadline_miss,0,1.000000,240,3");
   EXPECT_EQ(std::string(to_string(LinkOutcome::Delivered)), "delivered");
+}
+
+// The recorder's hot path appends whole lines to what it has pending.
+TEST(RecordsFormat, AppendAddsWholeLinesAfterWhatIsThere) {
+  std::string pending = "kept\n";
+  append_state_line(pending, {12, 3, -75.5, 20.0, -0.125, 1.0 / 3.0});
+  append_link_line(pending, {7, 0, 2, 7, LinkOutcome::Erased, LossReason::IpgGap, 4, 50.25});
+  EXPECT_EQ(pending,
+            "kept\n12,3,-75.500000,20.000000,-0.125000,0.333333\n"
+            "7,0,2,7,erased,ipg_gap,4,50.250000,100,0\n");
+}
+
+// The compiled formats give the bytes the runtime ones gave (the traces of
+// older runs compare byte for byte): halfway and tiny values, negative zero.
+TEST(RecordsFormat, CompiledFormatsRoundAsTheRuntimeFormat) {
+  for (const double v : {0.0000005, 0.0000015, 2.5e-7, -0.0000004, -1e-300, -0.0, 1e9, 123.4565,
+                         0.1 + 0.2, 1.0 / 3.0}) {
+    EXPECT_EQ(format_state_row({0, 0, v, v, v, v}),
+              fmt::format("0,0,{:.6f},{:.6f},{:.6f},{:.6f}", v, v, v, v))
+        << v;
+  }
 }
 
 TEST_F(Records, StatesRoundTripSorted) {

@@ -54,6 +54,10 @@ std::string states_csv_header();
 std::string format_state_row(const StateRow& row);
 std::string links_csv_header();
 std::string format_link_row(const LinkRow& row);
+// The same line and its '\n' appended to `out`: the recorder's hot path,
+// a thousand rows a step at N = 50, with no string of its own per row.
+void append_state_line(std::string& out, const StateRow& row);
+void append_link_line(std::string& out, const LinkRow& row);
 void write_states_csv(const std::filesystem::path& file, std::vector<StateRow> rows);
 void write_links_csv(const std::filesystem::path& file, std::vector<LinkRow> rows);
 

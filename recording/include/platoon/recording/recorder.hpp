@@ -86,6 +86,10 @@ class Recorder {
   // Waits up to `timeout` for data, then takes everything available and hands
   // it to `sink`. Returns the number of samples taken.
   std::size_t poll(std::chrono::milliseconds timeout, RecorderSink& sink);
+  // From now on a VehicleState wakes poll() too. Until then only the batches,
+  // the RunStatus, the profile answers and the timeout do: for a recording,
+  // once every step's batch is in and only states are still to come.
+  void wake_on_states();
 
   // Every shard's RunStatus combined (combined_status), or nullopt.
   const std::optional<platoon_wire_RunStatus>& status() const { return status_; }
@@ -118,6 +122,7 @@ class Recorder {
   std::uint32_t steps_;
   std::vector<core::LinkId> comm_links_;
   bool check_links_;
+  bool states_wake_ = false;
   std::optional<platoon_wire_RunStatus> status_;
   std::map<unsigned, platoon_wire_RunStatus> shard_status_;
   ShardParts shard_parts_;
