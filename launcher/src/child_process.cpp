@@ -1,42 +1,75 @@
 #include "platoon/launcher/child_process.hpp"
 
 #include <fcntl.h>
+#include <pthread.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstring>
-#include <string_view>
+#include <fstream>
 #include <system_error>
 #include <thread>
 
 namespace platoon::launcher {
 namespace {
 
-// Between fork and exec only async-signal-safe calls are allowed.
-[[noreturn]] void exec_child(const std::vector<std::string>& argv, const char* log_path,
-                             pid_t parent) {
+// What the child of vfork() needs, prepared by the parent: the child shares
+// the parent's memory, so it must not allocate.
+struct SpawnPlan {
+  char* const* argv;
+  const char* log_path;
+  pid_t parent;
+  sigset_t parent_mask;         // the parent's signal mask before it blocked everything
+  volatile int exec_errno = 0;  // the child's only write to shared memory
+};
+
+// The child of vfork(): the parent is suspended until the exec or the
+// _exit, and only system calls on the plan happen here. The parent's signal
+// handlers would run on the parent's memory, so every handled signal goes
+// back to its default before the mask is lifted (exec would reset them too).
+[[noreturn]] void exec_child(SpawnPlan& plan) {
+  struct sigaction default_action {};
+  default_action.sa_handler = SIG_DFL;
+  for (int sig = 1; sig < NSIG; ++sig) {
+    struct sigaction current {};
+    if (sigaction(sig, nullptr, &current) == 0 && current.sa_handler != SIG_DFL &&
+        current.sa_handler != SIG_IGN)
+      (void)sigaction(sig, &default_action, nullptr);
+  }
+  (void)sigprocmask(SIG_SETMASK, &plan.parent_mask, nullptr);
   prctl(PR_SET_PDEATHSIG, SIGKILL);
-  if (getppid() != parent) _exit(125);  // the parent died before prctl took effect
-  const int fd = open(log_path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (getppid() != plan.parent) _exit(125);  // the parent died before prctl took effect
+  const int fd = open(plan.log_path, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd >= 0) {
     dup2(fd, STDOUT_FILENO);
     dup2(fd, STDERR_FILENO);
   }
-  const int devnull = open("/dev/null", O_RDONLY);
+  const int devnull = open("/dev/null", O_RDONLY | O_CLOEXEC);
   if (devnull >= 0) dup2(devnull, STDIN_FILENO);
-  std::vector<char*> args;
-  args.reserve(argv.size() + 1);
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  execvp(args[0], args.data());  // PATH lookup for a bare name (e.g. a --wrap prefix)
-  constexpr std::string_view kMessage = "exec failed: ";
-  [[maybe_unused]] auto w1 = write(STDERR_FILENO, kMessage.data(), kMessage.size());
-  const char* reason = strerror(errno);
-  [[maybe_unused]] auto w2 = write(STDERR_FILENO, reason, strlen(reason));
+  execvp(plan.argv[0], plan.argv);  // PATH lookup for a bare name (e.g. a --wrap prefix)
+  plan.exec_errno = errno;
   _exit(127);
+}
+
+// vfork, not fork: fork copies the page tables of a parent that runs a DDS
+// participant, and its threads then take a copy-on-write fault on every page
+// they touch; on this project's VM that was 15-18 ms a child, 0.8 s of the
+// start-up of a 50-vehicle run. The child is exec'd or gone when vfork
+// returns. Returns the pid, or -1 with errno.
+pid_t spawn(SpawnPlan& plan) {
+  sigset_t all;
+  sigfillset(&all);
+  pthread_sigmask(SIG_SETMASK, &all, &plan.parent_mask);
+  const pid_t pid = vfork();
+  if (pid == 0) exec_child(plan);
+  const int vfork_errno = errno;
+  pthread_sigmask(SIG_SETMASK, &plan.parent_mask, nullptr);
+  errno = vfork_errno;
+  return pid;
 }
 
 }  // namespace
@@ -45,10 +78,17 @@ ChildProcess::ChildProcess(std::string name, const std::vector<std::string>& arg
                            const std::filesystem::path& log_file)
     : name_(std::move(name)), log_file_(log_file) {
   const std::string log_path = log_file.string();
-  const pid_t parent = getpid();
-  pid_ = fork();
-  if (pid_ < 0) throw std::system_error(errno, std::generic_category(), "fork " + name_);
-  if (pid_ == 0) exec_child(argv, log_path.c_str(), parent);
+  std::vector<char*> args;
+  args.reserve(argv.size() + 1);
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  SpawnPlan plan{args.data(), log_path.c_str(), getpid(), {}};
+  pid_ = spawn(plan);
+  if (pid_ < 0) throw std::system_error(errno, std::generic_category(), "vfork " + name_);
+  // An exec that failed left its errno in the plan: its log says why.
+  if (plan.exec_errno != 0)
+    std::ofstream(log_file, std::ios::app)
+        << "exec failed: " << std::strerror(plan.exec_errno) << "\n";
 }
 
 ChildProcess::ChildProcess(ChildProcess&& other) noexcept

@@ -157,7 +157,9 @@ class AgentApp::Session {
         }
         return exit_code(ExitCode::Timeout);
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      // Every agent polls while a platoon discovers itself on two cores: at
+      // 5 ms the 50 agents of a 50-vehicle run spent 0.5 s of CPU on it.
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
     return std::nullopt;
   }

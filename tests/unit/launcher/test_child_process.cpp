@@ -107,5 +107,25 @@ TEST(ChildProcess, MissingExecutableExits127WithTheReason) {
   EXPECT_NE(slurp(log).find("No such file"), std::string::npos);
 }
 
+// The parent blocks every signal around vfork (its handlers must not run in
+// the child, on its memory): the child must start with the parent's mask,
+// not with everything blocked, and the parent must get its own back.
+TEST(ChildProcess, ChildGetsTheParentsSignalMaskAndTheParentKeepsIt) {
+  sigset_t before;
+  ASSERT_EQ(pthread_sigmask(SIG_SETMASK, nullptr, &before), 0);
+  const auto log = std::filesystem::temp_directory_path() / "child-mask.log";
+  // sleep leaves its mask as it found it (a shell would clear it).
+  ChildProcess child("sleep", {"/bin/sleep", "5"}, log);
+  sigset_t after;
+  ASSERT_EQ(pthread_sigmask(SIG_SETMASK, nullptr, &after), 0);
+  for (int sig = 1; sig < NSIG; ++sig)
+    EXPECT_EQ(sigismember(&before, sig), sigismember(&after, sig)) << "signal " << sig;
+  ASSERT_EQ(kill(child.pid(), SIGTERM), 0);  // exec'd already: vfork returned
+  const auto status = wait_for(child, 3000ms);
+  ASSERT_TRUE(status) << "the child's SIGTERM was blocked";
+  EXPECT_EQ(ChildProcess::describe(*status).rfind("killed by signal 15", 0), 0u)
+      << ChildProcess::describe(*status);
+}
+
 }  // namespace
 }  // namespace platoon::launcher

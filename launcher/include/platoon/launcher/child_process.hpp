@@ -16,7 +16,8 @@ namespace platoon::launcher {
 class ChildProcess {
  public:
   // argv[0] is the executable (a bare name is looked up in PATH). Throws
-  // std::system_error if fork fails.
+  // std::system_error if vfork fails; an exec that fails
+  // is a child that exits with 127, its log saying why.
   ChildProcess(std::string name, const std::vector<std::string>& argv,
                const std::filesystem::path& log_file);
   ~ChildProcess();
