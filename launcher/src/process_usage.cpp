@@ -75,6 +75,8 @@ std::optional<ProcessUsage> sample_usage(pid_t pid) {
     ProcessUsage u;
     u.cpu_s = *cpu;
     u.rss_mb = static_cast<double>(*rss_kb) * 1024.0 / kMb;
+    u.peak_rss_mb =
+        static_cast<double>(status_field(dir / "status", "VmHWM").value_or(*rss_kb)) * 1024.0 / kMb;
     std::error_code ec;
     for (const auto& task : std::filesystem::directory_iterator(dir / "task", ec)) {
       u.voluntary_switches +=
@@ -101,6 +103,12 @@ ProcessUsage usage_of(const rusage& r) {
   return u;
 }
 
+ProcessUsage child_usage_of(const rusage& usage, const std::optional<ProcessUsage>& last_sample) {
+  ProcessUsage u = usage_of(usage);
+  if (last_sample && last_sample->peak_rss_mb > 0.0) u.rss_mb = last_sample->peak_rss_mb;
+  return u;
+}
+
 nlohmann::ordered_json processes_json(const std::vector<ProcessRecord>& processes,
                                       std::uint32_t steps) {
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
@@ -109,6 +117,7 @@ nlohmann::ordered_json processes_json(const std::vector<ProcessRecord>& processe
                              {"rss_mb", u.rss_mb},
                              {"voluntary_switches", u.voluntary_switches},
                              {"involuntary_switches", u.involuntary_switches}};
+    if (u.peak_rss_mb > 0.0) j["peak_rss_mb"] = u.peak_rss_mb;
     if (u.highest_nice || u.fifo_threads > 0) {
       j["fifo_threads"] = u.fifo_threads;
       if (u.highest_nice) j["highest_nice"] = *u.highest_nice;

@@ -303,7 +303,10 @@ class Supervisor {
   // wait4, the launcher's own (the recorder) from getrusage.
   nlohmann::ordered_json usage() {
     for (std::size_t i = 0; i < children_.size(); ++i) {
-      if (const auto& r = children_[i].usage()) processes_[i + 1].total = usage_of(*r);
+      if (const auto& r = children_[i].usage()) {
+        ProcessRecord& p = processes_[i + 1];
+        p.total = child_usage_of(*r, p.at_end ? p.at_end : p.at_start);
+      }
     }
     rusage self{};
     if (getrusage(RUSAGE_SELF, &self) == 0) processes_[0].total = usage_of(self);

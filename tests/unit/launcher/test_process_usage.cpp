@@ -4,8 +4,12 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
+#include <filesystem>
 #include <thread>
+#include <vector>
 
+#include "platoon/launcher/child_process.hpp"
 #include "platoon/launcher/process_usage.hpp"
 #include "platoon/process/scheduling.hpp"
 
@@ -39,6 +43,31 @@ TEST(ProcessUsage, SampleCountsFifoThreadsAndTheHighestNice) {
   EXPECT_EQ(processes_json({{"p", getpid(), during, std::nullopt, std::nullopt}},
                            1)[0]["at_start"]["fifo_threads"],
             1);
+}
+
+// A child started (with vfork) while this process holds 64 MB: its rusage
+// peak counts the 64 MB it ran in before its exec, its own VmHWM does not,
+// and the child's totals take the latter.
+TEST(ProcessUsage, ChildPeakIsItsOwnNotTheParentsItWasStartedFrom) {
+  std::vector<char> held(64u << 20);
+  for (std::size_t i = 0; i < held.size(); i += 4096) held[i] = 1;  // resident
+  ChildProcess child("sleep", {"/bin/sleep", "0.3"},
+                     std::filesystem::temp_directory_path() / "child-peak.log");
+  std::optional<ProcessUsage> sample;
+  for (int i = 0; i < 100 && !sample; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    sample = sample_usage(child.pid());
+    if (sample && sample->peak_rss_mb <= 0.0) sample.reset();
+  }
+  ASSERT_TRUE(sample.has_value());
+  EXPECT_LT(sample->peak_rss_mb, 32.0) << "sleep itself needs a few MB";
+  while (!child.poll()) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(child.usage().has_value());
+  EXPECT_GE(usage_of(*child.usage()).rss_mb, 60.0) << "the kernel's ru_maxrss of a vfork child";
+  EXPECT_EQ(child_usage_of(*child.usage(), sample).rss_mb, sample->peak_rss_mb);
+  EXPECT_EQ(child_usage_of(*child.usage(), std::nullopt).rss_mb, usage_of(*child.usage()).rss_mb)
+      << "no sample: the rusage is all there is";
+  EXPECT_GT(held[4096], 0);
 }
 
 TEST(ProcessUsage, GoneProcessHasNoSample) {

@@ -18,8 +18,13 @@
 namespace platoon::launcher {
 
 struct ProcessUsage {
-  double cpu_s = 0.0;                      // user + system, every thread
-  double rss_mb = 0.0;                     // resident now (a sample) or at most (rusage)
+  double cpu_s = 0.0;   // user + system, every thread
+  double rss_mb = 0.0;  // resident now (a sample) or at most (rusage)
+  // A sample's VmHWM: the most it was resident since its exec. A child's
+  // rusage peak cannot say that: the launcher starts children with vfork,
+  // and the kernel counts the parent's memory the child ran in before its
+  // exec into the child's ru_maxrss.
+  double peak_rss_mb = 0.0;
   std::uint64_t voluntary_switches = 0;    // a thread blocked and was woken
   std::uint64_t involuntary_switches = 0;  // a thread was preempted
   // How its threads are scheduled (a /proc sample only): how many run under
@@ -33,6 +38,9 @@ struct ProcessUsage {
 std::optional<ProcessUsage> sample_usage(pid_t pid);
 // From wait4's (or getrusage's) rusage: rss_mb is the peak.
 ProcessUsage usage_of(const rusage& usage);
+// A child's totals: its rusage, with the peak of its last sample (VmHWM)
+// instead of ru_maxrss when there is one.
+ProcessUsage child_usage_of(const rusage& usage, const std::optional<ProcessUsage>& last_sample);
 
 // One process over a run: sampled when the first step is recorded and when
 // the one before the last is, and its totals when it ended (or, for the launcher
