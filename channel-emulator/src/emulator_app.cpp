@@ -3,7 +3,9 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <condition_variable>
 #include <cstring>
+#include <mutex>
 #include <optional>
 #include <thread>
 #include <utility>
@@ -11,6 +13,7 @@
 
 #include "platoon/core/channel_world.hpp"
 #include "platoon/dds/convert.hpp"
+#include "platoon/dds/listener.hpp"
 #include "platoon/dds/recorder_matches.hpp"
 #include "platoon/dds/wire.hpp"
 #include "platoon/emulator/bsm_collector.hpp"
@@ -149,7 +152,11 @@ class EmulatorApp::Session {
         control_(d_.participant, scenario, world_),
         discovery_deadline_(Clock::now() + options.discovery_timeout),
         bsms_(scenario.vehicles),
-        logged_itt_(scenario.vehicles, std::lround(scenario.step_s * 1e3)) {}
+        logged_itt_(scenario.vehicles, std::lround(scenario.step_s * 1e3)),
+        rejoined_(scenario.vehicles, false) {}
+  ~Session() { (void)dds_set_listener(d_.bsm_reader.get(), nullptr); }
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
 
   int run() {
     if (auto rc = wait_for_peers()) return *rc;
@@ -166,17 +173,55 @@ class EmulatorApp::Session {
     }
     if (realtime_ && options_.clock_priority > 0) serve_the_clock_first();
     start_ = Clock::now();
+    if (!realtime_) listen_for_bsms();
     for (std::uint32_t k = first_step_; k < steps_; ++k) {
-      if (auto rc = collect_bsms(k)) return *rc;
-      run_step(k);
+      std::unique_lock lock(mutex_);
+      if (auto rc = collect_bsms(k, lock)) return *rc;
+      decide_step(k);
+      lock.unlock();
+      publish_step(k);
     }
+    stop_listening();
     return finish();
   }
 
  private:
   dds_return_t take_bsms(std::uint32_t k, bool open = false) {
-    return d_.bsm_reader.take_each(
+    const dds_return_t taken = d_.bsm_reader.take_each(
         [&](const platoon_wire_Bsm& bsm) { collector_.add(bsm, k, Clock::now(), open); });
+    if (taken > 0) last_progress_ = Clock::now();
+    return taken;
+  }
+
+  // Lockstep: Cyclone's receive thread takes each Bsm where it arrives, in
+  // the reader's listener, and wakes this thread once the step is complete.
+  // Woken by the waitset for every Bsm instead, this thread ran four to five
+  // times a step at N = 20 (perf sched_switch). The steps' writes stay on
+  // this thread: a keep-all writer whose readers lag blocks in dds_write
+  // until they acknowledge, and the acknowledgements come in on the receive
+  // thread. `mutex_` keeps the collector between the two.
+  void listen_for_bsms() {
+    {
+      const std::lock_guard lock(mutex_);
+      listening_ = true;
+    }
+    wire::Listener listener(this);
+    listener.on_data_available(&Session::on_bsms);
+    d_.bsm_reader.set_listener(&listener);
+  }
+  void stop_listening() {
+    {
+      const std::lock_guard lock(mutex_);
+      listening_ = false;
+    }
+    d_.bsm_reader.set_listener(nullptr);  // waits for a callback still running
+  }
+  static void on_bsms(dds_entity_t /*reader*/, void* arg) {
+    Session& session = *static_cast<Session*>(arg);
+    const std::lock_guard lock(session.mutex_);
+    if (!session.listening_) return;
+    const std::uint32_t k = session.collecting_;
+    if (session.take_bsms(k) > 0 && session.collector_.complete(k)) session.bsms_in_.notify_one();
   }
 
   // Everybody matched; a resumed emulator also waits for every agent's Bsm,
@@ -232,22 +277,24 @@ class EmulatorApp::Session {
 
   // Waits until step k may run: lockstep when every present agent's Bsm(k)
   // is in, realtime when the wall clock passes the tick.
-  std::optional<int> collect_bsms(std::uint32_t k) {
+  // `lock` holds `mutex_`; lockstep waits release it for the listener.
+  std::optional<int> collect_bsms(std::uint32_t k, std::unique_lock<std::mutex>& lock) {
     const auto step_start = Clock::now();
-    auto last_progress = step_start;
+    collecting_ = k;
+    last_progress_ = step_start;
     for (;;) {
-      if (take_bsms(k) > 0) last_progress = Clock::now();
+      (void)take_bsms(k);  // lockstep: what came before the listener or while k was not yet current
       const bool complete = collector_.complete(k);
       if (int sig = process::stop_signal()) return process::exit_code_for_signal(sig);
       if (realtime_) {
-        if (realtime_tick_passed(k, complete, last_progress)) break;
+        if (realtime_tick_passed(k, complete, last_progress_)) break;
         continue;
       }
       if (complete) break;
       // A HIL user expects the platoon to go on without a dead agent.
       if (collector_.declare_absent(k, step_start, options_.absent_timeout, Clock::now())) continue;
-      if (Clock::now() - last_progress > options_.stall_timeout) return stall(k);
-      (void)d_.waitset.wait(std::chrono::milliseconds(100));
+      if (Clock::now() - last_progress_ > options_.stall_timeout) return stall(k);
+      bsms_in_.wait_for(lock, std::chrono::milliseconds(100));
     }
     // Realtime: silence counts across ticks (a step is shorter than it).
     if (realtime_)
@@ -290,37 +337,43 @@ class EmulatorApp::Session {
     spdlog::error("step {}: no Bsm for {} ms; missing from vehicles:", k,
                   options_.stall_timeout.count());
     for (const unsigned i : collector_.missing(k)) spdlog::error("  vehicle {}", i);
+    rejected_ = collector_.rejected();
     write_status(platoon_wire_PHASE_ABORTED, k);
     return exit_code(ExitCode::Timeout);
   }
 
-  // The channel decides step k: one RxFrame per receiver, one batch of link
-  // events for the recorders.
-  void run_step(std::uint32_t k) {
+  // The channel decides step k (under `mutex_`: it takes from the collector).
+  void decide_step(std::uint32_t k) {
     collector_.take(k, bsms_);
     control_.at_step_boundary(k);
     sender_statuses(bsms_, collector_.absent(), senders_);
-    const core::WorldStep out = world_.step(k, bsms_, collector_.absent());
+    decided_ = world_.step(k, bsms_, collector_.absent());
     log_itt_changes(world_, k, logged_itt_);
-    for (unsigned i = 0; i < n_; ++i) {
-      // Every shard takes its rejoiners back at once: the world stays one.
-      const bool rejoined = collector_.rejoin_after(i, k, Clock::now());
-      if (!receivers_.contains(i)) continue;
+    // Every shard takes its rejoiners back at once: the world stays one.
+    for (unsigned i = 0; i < n_; ++i) rejoined_[i] = collector_.rejoin_after(i, k, Clock::now());
+    rejected_ = collector_.rejected();
+  }
+
+  // What the channel decided at step k: one RxFrame per receiver, one batch
+  // of link events for the recorders.
+  void publish_step(std::uint32_t k) {
+    for (unsigned i = receivers_.begin; i < receivers_.end; ++i) {
       platoon_wire_RxFrame frame =
-          dds::to_wire(i, out.frames[i], scenario_.step_s, delivered_storage_);
-      frame.own_x_m = out.truth[i].x_m;
-      frame.own_v_mps = out.truth[i].v_mps;
-      frame.own_a_mps2 = out.truth[i].a_mps2;
-      frame.rejoined = rejoined;
+          dds::to_wire(i, decided_.frames[i], scenario_.step_s, delivered_storage_);
+      frame.own_x_m = decided_.truth[i].x_m;
+      frame.own_v_mps = decided_.truth[i].v_mps;
+      frame.own_a_mps2 = decided_.truth[i].a_mps2;
+      frame.rejoined = rejoined_[i];
       count_write(d_.rx_writers[i - receivers_.begin].write(frame));
     }
-    count_write(d_.link_writer.write(batch_of(k, out.events, event_storage_, senders_, shard_)));
+    count_write(
+        d_.link_writer.write(batch_of(k, decided_.events, event_storage_, senders_, shard_)));
     if (k % 10 == 9) write_status(platoon_wire_PHASE_RUNNING, k);
   }
 
   void write_status(platoon_wire_RunPhase phase, std::uint32_t k) {
     count_write(d_.status_writer.write(
-        make_status(phase, k, first_step_, world_.counters(), collector_.rejected(), shard_)));
+        make_status(phase, k, first_step_, world_.counters(), rejected_, shard_)));
   }
   void count_write(dds_return_t rc) {
     if (rc < 0) ++write_errors_;
@@ -331,6 +384,7 @@ class EmulatorApp::Session {
   // lost them: that fails the run. The frames to the agents may still count
   // a dead agent as matched until its lease expires: a warning.
   int finish() {
+    rejected_ = collector_.rejected();
     write_status(platoon_wire_PHASE_FINISHED, steps_ - 1);
     bool unacknowledged = false;
     for (const auto& [topic, rc] :
@@ -381,6 +435,17 @@ class EmulatorApp::Session {
   std::vector<platoon_wire_SenderStatus> senders_;
   std::vector<long> logged_itt_;
   std::uint64_t write_errors_ = 0;
+  // Between the Bsm listener (lockstep) and this thread: the collector and
+  // what it reads.
+  std::mutex mutex_;
+  std::condition_variable bsms_in_;  // the step being collected is complete
+  bool listening_ = false;
+  std::uint32_t collecting_ = 0;
+  Clock::time_point last_progress_;  // the last Bsm taken
+  // Step k as decided (decide_step), for publish_step.
+  core::WorldStep decided_;
+  std::vector<bool> rejoined_;
+  core::RejectionCounters rejected_;
 };
 
 EmulatorApp::EmulatorApp(EmulatorOptions options)
