@@ -134,18 +134,6 @@ void ChildProcess::terminate(std::chrono::milliseconds grace) {
   }
 }
 
-int set_nice_of_every_thread(pid_t pid, int nice) {
-  if (setpriority(PRIO_PROCESS, static_cast<id_t>(pid), nice) != 0) return errno;
-  std::error_code ec;
-  for (const auto& task :
-       std::filesystem::directory_iterator("/proc/" + std::to_string(pid) + "/task", ec)) {
-    const std::string tid = task.path().filename().string();
-    if (setpriority(PRIO_PROCESS, static_cast<id_t>(std::stoul(tid)), nice) != 0 && errno != ESRCH)
-      return errno;
-  }
-  return ec && ec != std::errc::no_such_file_or_directory ? ec.value() : 0;
-}
-
 std::string ChildProcess::describe(int wait_status) {
   if (WIFEXITED(wait_status)) return "exited with code " + std::to_string(WEXITSTATUS(wait_status));
   if (WIFSIGNALED(wait_status)) {

@@ -18,6 +18,7 @@
 #include "platoon/launcher/child_process.hpp"
 #include "platoon/launcher/process_usage.hpp"
 #include "platoon/process/exit_code.hpp"
+#include "platoon/process/scheduling.hpp"
 #include "platoon/process/stop_signal.hpp"
 #include "platoon/recording/recorder.hpp"
 #include "platoon/recording/recording.hpp"
@@ -204,11 +205,11 @@ void raise_priority(const std::vector<ChildProcess>& children) {
         "deadline misses are more likely on a busy host\n",
         who, std::strerror(error));
   };
-  if (const int error = set_nice_of_every_thread(getpid(), kRecorderNice); error != 0)
+  if (const int error = process::set_nice_of_every_thread(getpid(), kRecorderNice); error != 0)
     return cannot("the recorder", error);
   for (const ChildProcess& child : children) {
     const int nice = is_emulator(child) ? kEmulatorNice : kAgentNice;
-    if (const int error = set_nice_of_every_thread(child.pid(), nice); error != 0)
+    if (const int error = process::set_nice_of_every_thread(child.pid(), nice); error != 0)
       return cannot(child.name(), error);
   }
 }

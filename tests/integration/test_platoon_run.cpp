@@ -333,6 +333,13 @@ TEST(PlatoonRun, RealtimeClockPacesTheRunAndAccountsForEveryBsm) {
   EXPECT_EQ(s["tx"].get<std::uint64_t>(), s["delivered"].get<std::uint64_t>() +
                                               s["erased"].get<std::uint64_t>() +
                                               s["unmodeled_loss"].get<std::uint64_t>());
+  // A finished agent's teardown gives way to the agents still running (it
+  // needs no privilege).
+  for (unsigned i = 0; i < s["vehicles"].get<unsigned>(); ++i) {
+    const std::string agent_log =
+        read_file(dir.path() / "out" / "logs" / ("vehicle-agent-" + std::to_string(i) + ".log"));
+    EXPECT_NE(agent_log.find("; teardown at nice 19"), std::string::npos) << agent_log;
+  }
   // The clock's thread is served first (SCHED_FIFO) where the privilege is,
   // and the emulator says why not where it is not.
   const std::string log = read_file(dir.path() / "out" / "logs" / "channel-emulator.log");

@@ -1,11 +1,15 @@
 #include "platoon/agent/agent_app.hpp"
 
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <condition_variable>
+#include <cstring>
 #include <mutex>
 #include <optional>
+#include <string>
 #include <thread>
 #include <utility>
 
@@ -18,6 +22,7 @@
 #include "platoon/dds/recorder_matches.hpp"
 #include "platoon/dds/wire.hpp"
 #include "platoon/process/exit_code.hpp"
+#include "platoon/process/scheduling.hpp"
 #include "platoon/process/stop_signal.hpp"
 
 namespace platoon::agent {
@@ -285,6 +290,11 @@ class AgentApp::Session {
   // is gone; a HIL vehicle keeps driving on its own clock.
   bool step_on_own_clock_if_due() {
     if (!realtime_ || !clock_.due(Clock::now())) return false;
+    // A frame already in the reader, its listener call waiting for
+    // `mutex_`, which this thread holds, is not late.
+    const std::uint32_t k = vehicle_.step();
+    take_frames();
+    if (vehicle_.step() != k) return true;
     if (clock_.stepped()) {
       spdlog::warn("vehicle {}: no RxFrame for step {}: on the own clock, radar dead-reckoned", id_,
                    vehicle_.step());
@@ -411,6 +421,7 @@ class AgentApp::Session {
   // emulator or gateway), which never acknowledges: a warning.
   int finish() {
     spdlog::debug("vehicle {}: last step done", id_);
+    const std::string teardown = give_way_to_running_agents();
     const dds_return_t states = d_.state_writer.wait_for_acks(DDS_SECS(10));
     const bool unacknowledged = states != DDS_RETCODE_OK;
     if (unacknowledged) {
@@ -431,10 +442,24 @@ class AgentApp::Session {
     }
     spdlog::info(
         "vehicle {}: finished: own-clock steps {} late frames {} write errors {}; rejected "
-        "frames: {}",
-        id_, own_clock_steps_, late_frames_, write_errors_, rejected_.to_string());
+        "frames: {}; {}",
+        id_, own_clock_steps_, late_frames_, write_errors_, rejected_.to_string(), teardown);
     return write_errors_ == 0 && !unacknowledged ? exit_code(ExitCode::Ok)
                                                  : exit_code(ExitCode::WriteFailed);
+  }
+
+  // The agents do not finish at once, and a finished agent's participant
+  // deletion (dispose messages to every peer, which each peer processes) is
+  // work on the same cores. At N = 100 on the realtime clock the last step's
+  // frame of an agent still running waited more than half a step behind the
+  // teardown of the 99 that had finished, and it stepped on its own clock
+  // (bench/faults/load.sh, 1 try in 10). The lowest priority there is lets
+  // the running ones go first; it needs no privilege.
+  // What the log says of it.
+  std::string give_way_to_running_agents() const {
+    if (const int error = process::set_nice_of_every_thread(getpid(), process::kFinishedNice))
+      return fmt::format("teardown at its own priority ({})", std::strerror(error));
+    return fmt::format("teardown at nice {}", process::kFinishedNice);
   }
 
   const AgentOptions& options_;

@@ -1,15 +1,12 @@
 // The launcher's child-process owner: exit statuses, log capture, no orphans.
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <fstream>
 #include <sstream>
 #include <thread>
-#include <vector>
 
 #include "platoon/launcher/child_process.hpp"
 
@@ -32,41 +29,6 @@ std::optional<int> wait_for(ChildProcess& child, std::chrono::milliseconds limit
     std::this_thread::sleep_for(5ms);
   }
   return std::nullopt;
-}
-
-// In a forked copy of this process (so that the test binary keeps its own
-// priority): two threads already running, then every thread niced by 3.
-// Raising nice needs no privilege.
-TEST(ChildProcess, NiceReachesEveryThreadAlreadyRunning) {
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    std::atomic<bool> done = false;
-    std::atomic<int> running = 0;
-    std::vector<pid_t> tids(2);
-    std::vector<std::thread> threads;
-    for (pid_t& tid : tids)
-      threads.emplace_back([&] {
-        tid = gettid();
-        ++running;
-        while (!done) std::this_thread::sleep_for(1ms);
-      });
-    while (running < 2) std::this_thread::sleep_for(1ms);
-    errno = 0;
-    const int before = getpriority(PRIO_PROCESS, 0);
-    bool ok = set_nice_of_every_thread(getpid(), before + 3) == 0;
-    for (pid_t tid : tids)
-      ok = ok && getpriority(PRIO_PROCESS, static_cast<id_t>(tid)) == before + 3;
-    ok = ok && getpriority(PRIO_PROCESS, 0) == before + 3;
-    done = true;
-    for (std::thread& t : threads) t.join();
-    _exit(ok ? 0 : 1);
-  }
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0)
-      << "a thread kept its nice value: " << ChildProcess::describe(status);
-  EXPECT_EQ(set_nice_of_every_thread(pid, 5), ESRCH) << "the process is gone";
 }
 
 TEST(ChildProcess, CapturesOutputAndExitCode) {

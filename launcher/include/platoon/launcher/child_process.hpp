@@ -48,12 +48,4 @@ class ChildProcess {
   std::optional<rusage> usage_;
 };
 
-// Sets the nice value of every thread of process `pid` (Linux: a nice value
-// is per thread, and setpriority(PRIO_PROCESS, pid) reaches only the main
-// one; a child that has already started its DDS threads keeps them at the
-// old value). The main thread goes first, so threads it starts meanwhile
-// inherit the new value. 0, or the errno of the first thread that could not
-// be set (a thread gone meanwhile is not an error).
-int set_nice_of_every_thread(pid_t pid, int nice);
-
 }  // namespace platoon::launcher

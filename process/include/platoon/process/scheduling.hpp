@@ -1,4 +1,6 @@
 #pragma once
+#include <sys/types.h>
+
 // Real-time scheduling of one thread. The channel emulator's realtime clock
 // is served by one thread; under the normal scheduler (even at nice -15) a
 // tick that falls while both cores run agents waits for the next scheduler
@@ -22,5 +24,19 @@ struct ThreadScheduling {
   int priority = 0;
 };
 ThreadScheduling scheduling_of_this_thread();
+
+// Sets the nice value of every thread of process `pid` (Linux: a nice value
+// is per thread, and setpriority(PRIO_PROCESS, pid) reaches only the main
+// one; a child that has already started its DDS threads keeps them at the
+// old value). The main thread goes first, so threads it starts meanwhile
+// inherit the new value. 0, or the errno of the first thread that could not
+// be set (a thread gone meanwhile is not an error).
+int set_nice_of_every_thread(pid_t pid, int nice);
+
+// The nice value of a process whose work is done and whose teardown must
+// not take the CPU from the processes still running (see vehicle-agent's
+// finish): the lowest priority there is. Raising a nice value needs no
+// privilege.
+inline constexpr int kFinishedNice = 19;
 
 }  // namespace platoon::process
