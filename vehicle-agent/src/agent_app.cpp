@@ -454,8 +454,8 @@ class AgentApp::Session {
   // frame of an agent still running waited more than half a step behind the
   // teardown of the 99 that had finished, and it stepped on its own clock
   // (bench/faults/load.sh, 1 try in 10). The lowest priority there is lets
-  // the running ones go first; it needs no privilege.
-  // What the log says of it.
+  // the running ones go first; it needs no privilege. Returns what the log
+  // says of it.
   std::string give_way_to_running_agents() const {
     if (const int error = process::set_nice_of_every_thread(getpid(), process::kFinishedNice))
       return fmt::format("teardown at its own priority ({})", std::strerror(error));

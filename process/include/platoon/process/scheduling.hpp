@@ -1,11 +1,13 @@
 #pragma once
-#include <sys/types.h>
-
 // Real-time scheduling of one thread. The channel emulator's realtime clock
 // is served by one thread; under the normal scheduler (even at nice -15) a
 // tick that falls while both cores run agents waits for the next scheduler
 // decision, which made the tick jitter's p99 1.4-2.5 ms at N = 100 on two
-// cores. A SCHED_FIFO thread preempts them at once.
+// cores. A SCHED_FIFO thread preempts them at once. And the nice value of
+// every thread of a process, which the launcher raises for a realtime run
+// and a finished agent lowers for its teardown.
+#include <sys/types.h>
+
 namespace platoon::process {
 
 // Highest priority accepted for SCHED_FIFO (Linux: 1..99).
