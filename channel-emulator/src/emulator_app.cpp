@@ -36,7 +36,10 @@ namespace {
 // The DDS endpoints of the emulator (the profile commands are ProfileControl's).
 struct Endpoints {
   // One RxFrame writer per receiver of `receivers` (all of them unsharded).
-  Endpoints(const EmulatorOptions& options, const std::string& xml, core::ReceiverRange receivers)
+  // The waitset wakes the realtime clock's opening steps; in lockstep the
+  // Bsm listener does (Session::listen_for_bsms), so a Bsm signals no waitset.
+  Endpoints(const EmulatorOptions& options, const std::string& xml, core::ReceiverRange receivers,
+            bool realtime)
       : participant(options.dds.domain_id, xml),
         bsm_reader(participant),
         link_writer(participant),
@@ -46,7 +49,7 @@ struct Endpoints {
     rx_writers.reserve(receivers.end - receivers.begin);
     for (unsigned i = receivers.begin; i < receivers.end; ++i)
       rx_writers.emplace_back(participant, i);
-    waitset.attach(bsm_reader);
+    if (realtime) waitset.attach(bsm_reader);
   }
 
   // Every agent and recorder matched on every topic, so nothing written from
@@ -146,7 +149,7 @@ class EmulatorApp::Session {
             std::chrono::duration<double>(scenario.step_s))),
         shard_(shard_of(options, scenario.vehicles)),
         receivers_(core::shard_receivers(scenario.vehicles, shard_.index, shard_.count)),
-        d_(options, xml, receivers_),
+        d_(options, xml, receivers_, realtime_),
         collector_(scenario.vehicles, scenario.clock, Clock::now(), options.discovery_timeout),
         world_(scenario, receivers_),
         control_(d_.participant, scenario, world_),
@@ -337,8 +340,7 @@ class EmulatorApp::Session {
     spdlog::error("step {}: no Bsm for {} ms; missing from vehicles:", k,
                   options_.stall_timeout.count());
     for (const unsigned i : collector_.missing(k)) spdlog::error("  vehicle {}", i);
-    rejected_ = collector_.rejected();
-    write_status(platoon_wire_PHASE_ABORTED, k);
+    write_status(platoon_wire_PHASE_ABORTED, k, collector_.rejected());
     return exit_code(ExitCode::Timeout);
   }
 
@@ -368,12 +370,15 @@ class EmulatorApp::Session {
     }
     count_write(
         d_.link_writer.write(batch_of(k, decided_.events, event_storage_, senders_, shard_)));
-    if (k % 10 == 9) write_status(platoon_wire_PHASE_RUNNING, k);
+    if (k % 10 == 9) write_status(platoon_wire_PHASE_RUNNING, k, rejected_);
   }
 
-  void write_status(platoon_wire_RunPhase phase, std::uint32_t k) {
+  // `rejected`: the collector's counters, or (outside `mutex_`) their copy
+  // as of the step just decided.
+  void write_status(platoon_wire_RunPhase phase, std::uint32_t k,
+                    const core::RejectionCounters& rejected) {
     count_write(d_.status_writer.write(
-        make_status(phase, k, first_step_, world_.counters(), rejected_, shard_)));
+        make_status(phase, k, first_step_, world_.counters(), rejected, shard_)));
   }
   void count_write(dds_return_t rc) {
     if (rc < 0) ++write_errors_;
@@ -384,8 +389,7 @@ class EmulatorApp::Session {
   // lost them: that fails the run. The frames to the agents may still count
   // a dead agent as matched until its lease expires: a warning.
   int finish() {
-    rejected_ = collector_.rejected();
-    write_status(platoon_wire_PHASE_FINISHED, steps_ - 1);
+    write_status(platoon_wire_PHASE_FINISHED, steps_ - 1, collector_.rejected());
     bool unacknowledged = false;
     for (const auto& [topic, rc] :
          {std::pair{"LinkEvents", d_.link_writer.wait_for_acks(DDS_SECS(10))},
