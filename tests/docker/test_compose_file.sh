@@ -197,16 +197,20 @@ say "DDS: peers $peers (by name), rendered configuration ok"
 # ---- 5. packages ---------------------------------------------------------------
 build_stage=$(awk '/^FROM /{n++} n==1' "$dockerfile")
 runtime_stage=$(awk '/^FROM /{n++} n==2' "$dockerfile")
-echo "$build_stage" | head -1 | grep -q '^FROM debian:bookworm AS build' || fail "the first stage is not 'FROM debian:bookworm AS build'"
-echo "$runtime_stage" | head -1 | grep -q '^FROM debian:bookworm-slim' || fail "the runtime stage is not debian:bookworm-slim"
+# The checks below read a stage from a here-string, not from `echo | grep -q`:
+# under pipefail, grep -q (or head) that exits at its first line leaves a
+# still-writing echo to die of SIGPIPE, and the pipeline fails though the
+# line matched (seen once in a loaded CI run).
+grep -q '^FROM debian:bookworm AS build' <<< "${build_stage%%$'\n'*}" || fail "the first stage is not 'FROM debian:bookworm AS build'"
+grep -q '^FROM debian:bookworm-slim' <<< "${runtime_stage%%$'\n'*}" || fail "the runtime stage is not debian:bookworm-slim"
 # RUN instructions joined over their continuation lines.
 join_runs() { sed -e ':a' -e '/\\$/N; s/\\\n//; ta' | grep '^RUN '; }
 installs=$(echo "$build_stage" | join_runs | grep -c 'apt-get install')
 [ "$installs" = 1 ] || fail "the build stage has $installs apt-get install instructions, want exactly 1"
 install_run=$(echo "$build_stage" | join_runs | grep 'apt-get install')
-echo "$build_stage" | grep -q '^COPY scripts/debian-packages.txt /tmp/debian-packages.txt$' ||
+grep -q '^COPY scripts/debian-packages.txt /tmp/debian-packages.txt$' <<< "$build_stage" ||
   fail "the build stage does not COPY scripts/debian-packages.txt"
-echo "$install_run" | grep -q '/tmp/debian-packages.txt' || fail "the build stage's apt-get install is not fed by /tmp/debian-packages.txt"
+grep -q '/tmp/debian-packages.txt' <<< "$install_run" || fail "the build stage's apt-get install is not fed by /tmp/debian-packages.txt"
 # No package named on the install line itself: after 'install', only options.
 extra=$(echo "$install_run" | sed -e 's/.*apt-get install//' -e 's/&&.*//' | tr ' ' '\n' | grep -v -e '^-' -e '^$' || true)
 [ -z "$extra" ] || fail "the build stage installs packages that are not in scripts/debian-packages.txt: $extra"
@@ -220,12 +224,13 @@ say "build stage: exactly scripts/debian-packages.txt up to its tests-only line 
 
 # Every folder the packaged build adds is copied into the build stage.
 for d in $(sed -n 's/^add_subdirectory(\([a-z-]*\))$/\1/p' "$src/CMakeLists.txt" | grep -v -x -e tests -e bench); do
-  echo "$build_stage" | grep -q "^COPY $d/ /src/$d/\$" || fail "the build stage does not copy $d/ (added by CMakeLists.txt)"
+  grep -q "^COPY $d/ /src/$d/\$" <<< "$build_stage" || fail "the build stage does not copy $d/ (added by CMakeLists.txt)"
 done
-echo "$runtime_stage" | join_runs | grep 'apt-get install' | grep -q -- '--no-install-recommends /tmp/deb/platoon-hil_\*\.deb' ||
+runtime_installs=$(join_runs <<< "$runtime_stage" | grep 'apt-get install')
+grep -q -- '--no-install-recommends /tmp/deb/platoon-hil_\*\.deb' <<< "$runtime_installs" ||
   fail "the runtime stage does not install the .deb"
 [ "$(echo "$runtime_stage" | join_runs | grep -c 'apt-get install')" = 1 ] || fail "the runtime stage installs more than the .deb"
-echo "$build_stage" | join_runs | grep -q 'cpack -G DEB' || fail "the build stage does not make the .deb with cpack"
+grep -q 'cpack -G DEB' <<< "$(join_runs <<< "$build_stage")" || fail "the build stage does not make the .deb with cpack"
 packaged=$(sed -n '/^set(PLATOON_PACKAGED_EXECUTABLES/,/)/p' "$src/cmake/Packaging.cmake" | sed -e 's/set(PLATOON_PACKAGED_EXECUTABLES//' -e 's/)//' | tr -s ' \n' ' ')
 [ -n "$packaged" ] || fail "no PLATOON_PACKAGED_EXECUTABLES in cmake/Packaging.cmake"
 binaries=()
