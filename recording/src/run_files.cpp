@@ -66,6 +66,7 @@ void RunFiles::add_step(std::span<const core::StateRow> states,
   metrics_.add_links(links);
   if (states.size() == metrics_.vehicles()) metrics_.add(states);
   ++steps_;
+  if (pending_states_.size() + pending_links_.size() >= kPendingBytes) flush();
 }
 
 void RunFiles::check(std::ofstream& out, const std::filesystem::path& file) const {

@@ -4,7 +4,8 @@
 // so the bytes are those of core::write_states_csv / write_links_csv), and
 // what summary.json needs (accounting, metrics, inter-transmit times) is kept
 // in constant memory. The rows wait in memory until flush() (the recorder
-// flushes once a second), which writes them in one write(2) per file, so a
+// flushes once a second, add_step once kPendingBytes wait), which writes them
+// in one write(2) per file, so a
 // recorder killed at any moment leaves files that end with whole steps: the
 // steps of its last flush, which its last checkpoint summary names. (Linux
 // can stop a write to a file at a page boundary when a fatal signal arrives
@@ -45,6 +46,12 @@ class RunFiles {
   void add_step(std::span<const core::StateRow> states, std::span<const core::LinkRow> links);
   // To the kernel; throws ConfigError naming the file on a write error.
   void flush();
+  // add_step flushes once the rows waiting hold this much. A second of rows
+  // at N = 50 APLF is 17 MB: growing a buffer that size, its page faults and
+  // its copies were a third of `platoon simulate`'s CPU there (643 -> 421 ms
+  // for 600 steps) and doubled the recorder's peak RSS; this much stays in
+  // the cache.
+  static constexpr std::size_t kPendingBytes = 256 * 1024;
 
   const std::filesystem::path& dir() const { return dir_; }
   std::uint64_t state_rows() const { return state_rows_; }
@@ -60,7 +67,8 @@ class RunFiles {
 
   std::filesystem::path dir_, states_file_, links_file_;
   std::ofstream states_, links_;
-  // Whole steps not yet written (the recorder flushes once a second).
+  // Whole steps not yet written (the recorder flushes once a second, and
+  // add_step once they hold kPendingBytes).
   std::string pending_states_, pending_links_;
   std::uint64_t state_rows_ = 0;
   std::uint32_t steps_ = 0;
