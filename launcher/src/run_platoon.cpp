@@ -266,7 +266,11 @@ class Supervisor {
   int supervise() {
     auto last_sample = SteadyClock::now();
     for (;;) {
-      if (recording_.poll(std::chrono::milliseconds(50)) > 0) {
+      // Once the emulator has finished and every step is decided, what is
+      // left is the children's exits: they are looked for every 2 ms instead
+      // of every 20 (at N = 20 that wait was a fifth of the end of a run).
+      const bool ending = recording_.run_finished();
+      if (recording_.poll(ending ? kEndPollPeriod : std::chrono::milliseconds(50)) > 0) {
         last_sample = SteadyClock::now();
         sample_usage_at_first_and_last_step();
       }
@@ -279,7 +283,7 @@ class Supervisor {
       // The recorder wakes once or twice a step, which in lockstep is a
       // fraction of a millisecond; a wait4 for each of N + 1 children at
       // every wake-up was a third of its system time at N = 50.
-      if (SteadyClock::now() < next_child_poll_) continue;
+      if (!ending && SteadyClock::now() < next_child_poll_) continue;
       next_child_poll_ = SteadyClock::now() + kChildPollPeriod;
       const std::optional<bool> all_done = poll_children();
       if (!all_done) return exit_code(ExitCode::Failed);
@@ -365,7 +369,7 @@ class Supervisor {
   Progress progress_;
   std::string failure_;
   bool sampled_start_ = false, sampled_end_ = false;
-  static constexpr std::chrono::milliseconds kChildPollPeriod{20};
+  static constexpr std::chrono::milliseconds kChildPollPeriod{20}, kEndPollPeriod{2};
   SteadyClock::time_point next_child_poll_{};
   std::vector<ProcessRecord> processes_;  // [0] the launcher, then the children
 };
