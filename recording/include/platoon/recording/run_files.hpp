@@ -4,10 +4,10 @@
 // so the bytes are those of core::write_states_csv / write_links_csv), and
 // what summary.json needs (accounting, metrics, inter-transmit times) is kept
 // in constant memory. The rows wait in memory until flush() (the recorder
-// flushes once a second, add_step once kPendingBytes wait), which writes them
-// in one write(2) per file, so a
-// recorder killed at any moment leaves files that end with whole steps: the
-// steps of its last flush, which its last checkpoint summary names. (Linux
+// flushes once a second, add_step once kPendingBytes wait), which writes
+// them in one write(2) per file, so a recorder killed at any moment leaves
+// files that end with whole steps: the steps of its last flush, at least
+// as many as its last checkpoint summary names. (Linux
 // can stop a write to a file at a page boundary when a fatal signal arrives
 // during the call itself; that window is the length of one syscall.)
 #include <cstdint>
