@@ -295,9 +295,15 @@ class AgentApp::Session {
     const std::uint32_t k = vehicle_.step();
     take_frames();
     if (vehicle_.step() != k) return true;
+    // How long since the frame before says whether this thread woke late
+    // (much more than 1.5 steps) or the frame is late (1.5 steps).
+    const double silence_ms =
+        std::chrono::duration<double, std::milli>(clock_.silence(Clock::now())).count();
     if (clock_.stepped()) {
-      spdlog::warn("vehicle {}: no RxFrame for step {}: on the own clock, radar dead-reckoned", id_,
-                   vehicle_.step());
+      spdlog::warn(
+          "vehicle {}: no RxFrame for step {} {:.1f} ms after the one before: on the own "
+          "clock, radar dead-reckoned",
+          id_, vehicle_.step(), silence_ms);
     }
     run_step(nullptr);
     return true;

@@ -58,5 +58,16 @@ TEST(OwnClock, ALateFrameRestartsTheSilence) {
   EXPECT_TRUE(clock.silent_for(t0 + 31s, 30s));
 }
 
+// What the own-clock warning reports: the time since the last frame, then
+// since the own-clock step's nominal time.
+TEST(OwnClock, SilenceCountsFromTheLastFrameThenFromTheOwnStep) {
+  const T t0{};
+  OwnClock clock(100ms, true, t0);
+  clock.on_frame(t0 + 100ms);
+  EXPECT_EQ(clock.silence(t0 + 251ms), 151ms);
+  clock.stepped();
+  EXPECT_EQ(clock.silence(t0 + 251ms), 51ms);
+}
+
 }  // namespace
 }  // namespace platoon::agent

@@ -35,6 +35,8 @@ class OwnClock {
   bool silent_for(Clock::time_point now, Clock::duration timeout) const {
     return now - last_ > timeout;
   }
+  // Since the last frame (or the last own-clock step's nominal time).
+  Clock::duration silence(Clock::time_point now) const { return now - last_; }
 
  private:
   Clock::duration period_;
