@@ -31,12 +31,12 @@ class OwnClock {
   bool stepped();
   bool started() const { return frames_to_start_ == 0; }
   bool on_own_clock() const { return on_own_clock_; }
-  // No frame for longer than `timeout`.
-  bool silent_for(Clock::time_point now, Clock::duration timeout) const {
-    return now - last_ > timeout;
-  }
   // Since the last frame (or the last own-clock step's nominal time).
   Clock::duration silence(Clock::time_point now) const { return now - last_; }
+  // No frame for longer than `timeout`.
+  bool silent_for(Clock::time_point now, Clock::duration timeout) const {
+    return silence(now) > timeout;
+  }
 
  private:
   Clock::duration period_;
