@@ -1,4 +1,4 @@
-// analyzer estimate-tpm LINKS_CSV [--out PROFILE]: IPG TPMs from a run.
+// analyzer estimate-tpm LINKS_CSV [--out PROFILE] [--gaps overflow]: IPG TPMs from a run.
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -19,6 +19,7 @@ struct EstimateArgs {
   std::optional<std::uint32_t> profile;
   double bin_m = 25.0;
   double step_ms = 100.0;
+  std::string gaps = "truncated";
 
   void add_to(CLI::App& command) {
     command.add_option("LINKS_CSV", links_csv, "links.csv of a run")->required();
@@ -34,6 +35,13 @@ struct EstimateArgs {
                     "of 1000 ms")
         ->check(process::finite_positive())
         ->capture_default_str();
+    command
+        .add_option("--gaps", gaps,
+                    "gaps longer than the 1000 ms grid: truncated (omitted, as in the paper) or "
+                    "overflow (a state of their own, with their mean length: what a run of an "
+                    "overflow profile estimates back into)")
+        ->check(CLI::IsMember(core::kIpgGapsNames.names()))
+        ->capture_default_str();
   }
 };
 
@@ -43,6 +51,7 @@ int run_estimate(const EstimateArgs& args) {
   options.profile_id = args.profile;
   options.bin_m = args.bin_m;
   options.step_ms = args.step_ms;
+  options.gaps = *core::kIpgGapsNames.parse(args.gaps);
   const TpmEstimate estimate = estimate_tpm(rows, options);
   nlohmann::ordered_json report = estimate_report(estimate);
   if (estimate.profile_ids.size() > 1 && !args.profile)

@@ -26,13 +26,24 @@ json matrix_json(const Eigen::MatrixXd& m) {
   return rows;
 }
 
-json counts_json(const core::IpgCounts& c) {
-  json j{{"pairs", c.pairs()},
-         {"omitted_pairs_over_1000ms", c.omitted_pairs()},
-         {"rows_without_data", c.rows_without_data()}};
-  if (c.pairs() > 0) {
-    j["delivery_ratio"] = c.delivery_ratio();
-    j["tpm"] = matrix_json(c.tpm());
+// Pairs that make a table of `gaps`: on the grid, or every pair.
+std::uint64_t table_pairs(const core::IpgCounts& c, core::IpgGaps gaps) {
+  return gaps == core::IpgGaps::Overflow ? c.pairs() + c.omitted_pairs() : c.pairs();
+}
+
+json counts_json(const core::IpgCounts& c, core::IpgGaps gaps) {
+  const bool overflow = gaps == core::IpgGaps::Overflow;
+  json j{{"pairs", table_pairs(c, gaps)},
+         {"omitted_pairs_over_1000ms", overflow ? 0 : c.omitted_pairs()}};
+  if (overflow) {
+    j["overflow_pairs"] = c.omitted_pairs();
+    j["overflow_gaps"] = c.overflow_gaps();
+    j["overflow_mean_gap_steps"] = c.overflow_mean_gap();
+  }
+  j["rows_without_data"] = c.rows_without_data(gaps);
+  if (table_pairs(c, gaps) > 0) {
+    j["delivery_ratio"] = c.delivery_ratio(gaps);
+    j["tpm"] = matrix_json(c.tpm(gaps));
   }
   return j;
 }
@@ -48,6 +59,7 @@ TpmEstimate estimate_tpm(const std::vector<core::LinkRow>& all_rows,
   const int grid = core::ipg_grid_for_step(options.step_ms);
   TpmEstimate out;
   out.step_ms = options.step_ms;
+  out.gaps = options.gaps;
   std::vector<const core::LinkRow*> rows;
   for (const core::LinkRow& r : all_rows) {
     out.profile_ids.insert(r.profile_id);
@@ -102,31 +114,57 @@ TpmEstimate estimate_tpm(const std::vector<core::LinkRow>& all_rows,
 
 core::IpgProfile estimated_profile(const TpmEstimate& estimate, const std::string& name,
                                    const std::string& source) {
+  const bool overflow = estimate.gaps == core::IpgGaps::Overflow;
   core::IpgProfile profile;
   profile.name = name;
   profile.step_ms = estimate.step_ms;
-  std::uint64_t pairs = 0, omitted = 0;
-  std::string filled;
+  profile.gaps = estimate.gaps;
+  std::uint64_t pairs = 0, above_grid = 0;
+  std::string filled, unreached;
   for (const auto& [distance, counts] : estimate.by_bin) {
-    omitted += counts.omitted_pairs();
-    if (counts.pairs() == 0) continue;
-    pairs += counts.pairs();
+    above_grid += counts.omitted_pairs();
+    const std::uint64_t n = table_pairs(counts, estimate.gaps);
+    if (n == 0) continue;
+    pairs += n;
     core::IpgTable table;
     table.distance_m = distance;
-    table.tpm = counts.tpm();
+    table.tpm = counts.tpm(estimate.gaps);
+    if (overflow) {
+      table.overflow_mean_gap = counts.overflow_mean_gap();
+      if (counts.overflow_gaps() == 0) {
+        table.overflow_mean_gap = counts.grid() + 1.0;
+        unreached += fmt::format(" {} m;", distance);
+      }
+    }
     profile.tables.push_back(table);
-    if (const auto empty = counts.rows_without_data(); !empty.empty())
+    if (const auto empty = counts.rows_without_data(estimate.gaps); !empty.empty())
       filled += fmt::format(" {} m: {};", distance, fmt::join(empty, ","));
   }
-  if (profile.tables.empty())
-    throw core::ConfigError(source, "", "no two consecutive inter-packet gaps of 1000 ms or less");
-  profile.provenance = fmt::format(
-      "estimated by `analyzer estimate-tpm` from {}: {} gap pairs, {} omitted (gap > 1000 ms; "
-      "gaps in steps of {:g} ms)",
-      source, pairs, omitted, estimate.step_ms);
+  if (profile.tables.empty()) {
+    throw core::ConfigError(source, "",
+                            overflow ? "no two consecutive inter-packet gaps"
+                                     : "no two consecutive inter-packet gaps of 1000 ms or less");
+  }
+  const std::string grid_ms =
+      fmt::format("{:g} ms", core::ipg_grid_for_step(estimate.step_ms) * estimate.step_ms);
+  profile.provenance =
+      overflow ? fmt::format(
+                     "estimated by `analyzer estimate-tpm --gaps overflow` from {}: {} gap pairs, "
+                     "{} of them with a gap above {} (the overflow state, each table with the "
+                     "mean length of its own; gaps in steps of {:g} ms)",
+                     source, pairs, above_grid, grid_ms, estimate.step_ms)
+               : fmt::format(
+                     "estimated by `analyzer estimate-tpm` from {}: {} gap pairs, {} omitted "
+                     "(gap > {}; gaps in steps of {:g} ms)",
+                     source, pairs, above_grid, grid_ms, estimate.step_ms);
   if (!filled.empty())
     profile.provenance +=
         "; rows without data, filled with the table's next-gap law (not measured):" + filled;
+  if (!unreached.empty())
+    profile.provenance +=
+        "; no gap above the grid counted, the overflow state's mean gap set to its shortest "
+        "(not measured):" +
+        unreached;
   return profile;
 }
 
@@ -136,17 +174,18 @@ json estimate_report(const TpmEstimate& estimate) {
     json j{{"sender", l.sender},       {"receiver", l.receiver},
            {"rows", l.rows},           {"delivered", l.delivered},
            {"unmodeled", l.unmodeled}, {"mean_distance_m", l.mean_distance_m}};
-    j.update(counts_json(l.counts));
+    j.update(counts_json(l.counts, estimate.gaps));
     links.push_back(j);
   }
   json bins = json::array();
   for (const auto& [distance, counts] : estimate.by_bin) {
     json j{{"distance_m", distance}};
-    j.update(counts_json(counts));
+    j.update(counts_json(counts, estimate.gaps));
     bins.push_back(j);
   }
   return json{{"rows_used", estimate.rows_used},
               {"profile_ids", estimate.profile_ids},
+              {"gaps", core::to_string(estimate.gaps)},
               {"links", links},
               {"pooled_by_distance", bins}};
 }

@@ -28,6 +28,10 @@ void IpgCounts::add_pair(std::uint32_t from, std::uint32_t to) {
   if (from == 0 || to == 0) throw std::invalid_argument("an inter-packet gap is at least 1 step");
   const auto grid = static_cast<std::uint32_t>(grid_);
   ++counts_(std::min(from, grid + 1) - 1, std::min(to, grid + 1) - 1);
+  if (to > grid) {
+    ++overflow_gaps_;
+    overflow_steps_ += to;
+  }
 }
 
 void IpgCounts::merge(const IpgCounts& other) {
@@ -35,6 +39,8 @@ void IpgCounts::merge(const IpgCounts& other) {
     throw std::invalid_argument(
         fmt::format("IpgCounts: cannot merge a grid of {} into one of {}", other.grid_, grid_));
   counts_ += other.counts_;
+  overflow_gaps_ += other.overflow_gaps_;
+  overflow_steps_ += other.overflow_steps_;
 }
 
 std::uint64_t IpgCounts::pairs() const {
@@ -67,14 +73,21 @@ Eigen::MatrixXd IpgCounts::tpm(IpgGaps gaps) const {
   return p;
 }
 
-double IpgCounts::delivery_ratio() const {
-  const Eigen::MatrixXd counts = counts_.topLeftCorner(grid_, grid_).cast<double>();
-  const Eigen::VectorXd per_gap = counts.colwise().sum().transpose();
+double IpgCounts::delivery_ratio(IpgGaps gaps) const {
+  const bool overflow = gaps == IpgGaps::Overflow;
+  const int states = grid_ + (overflow ? 1 : 0);
+  const Eigen::MatrixXd counts = counts_.topLeftCorner(states, states).cast<double>();
+  const Eigen::VectorXd per_gap = counts.colwise().sum().transpose();  // by the later gap
   const double n = per_gap.sum();
   if (n == 0.0) return 0.0;
-  double mean = 0.0;
-  for (int g = 0; g < grid_; ++g) mean += (g + 1) * per_gap(g) / n;
-  return 1.0 / mean;
+  double steps = overflow ? static_cast<double>(overflow_steps_) : 0.0;
+  for (int g = 0; g < grid_; ++g) steps += (g + 1) * per_gap(g);
+  return n / steps;
+}
+
+double IpgCounts::overflow_mean_gap() const {
+  if (overflow_gaps_ == 0) return 0.0;
+  return static_cast<double>(overflow_steps_) / static_cast<double>(overflow_gaps_);
 }
 
 namespace {

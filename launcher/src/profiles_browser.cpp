@@ -23,8 +23,16 @@ std::string gap_label(const core::IpgTable& table, int state, double step_ms) {
 }
 
 std::string format_table(const core::IpgTable& table, double step_ms) {
-  std::string out = fmt::format("  distance {} m: delivery ratio {:.4f} per step\n",
-                                table.distance_m, delivery_ratio(table));
+  std::string out = fmt::format("  distance {} m: delivery ratio {:.4f} per step", table.distance_m,
+                                delivery_ratio(table));
+  if (table.simulated_pdr >= 0.0) out += fmt::format(" (simulated {:.4f})", table.simulated_pdr);
+  out += "\n";
+  // The overflow state's row says how often a gap leaves the grid, not how
+  // long it lasts: that is its mean length.
+  if (table.overflow()) {
+    out += fmt::format("    overflow state: mean gap {:g} steps ({:g} ms)\n",
+                       table.overflow_mean_gap, table.overflow_mean_gap * step_ms);
+  }
   out += "    stationary";
   for (int g = 0; g < table.states(); ++g) out += fmt::format(" {:6.4f}", table.stationary(g));
   out += "\n    g\\g'      ";

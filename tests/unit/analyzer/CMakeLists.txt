@@ -88,6 +88,11 @@ analyzer_cli_test(estimate_bad_bin "estimate-tpm ${data}/links_small.csv --bin -
   "--bin: -5 is not a finite number > 0")
 analyzer_cli_test(estimate_small "estimate-tpm ${data}/links_small.csv" 0
   "\"pairs\": 8,@@\"rows_without_data\"@@\"pooled_by_distance\"")
+analyzer_cli_test(estimate_overflow
+  "estimate-tpm ${data}/links_small.csv --gaps overflow --out est-overflow.textproto" 0
+  "\"gaps\": \"overflow\"@@\"overflow_mean_gap_steps\"@@\"profile_file\": \"est-overflow.textproto\"")
+analyzer_cli_test(estimate_bad_gaps "estimate-tpm ${data}/links_small.csv --gaps sometimes" 2
+  "--gaps: sometimes not in")
 analyzer_cli_test(metrics_no_run "metrics ${data}" 2 "states.csv")
 analyzer_cli_test(validate_not_mjls "validate ${PROJECT_SOURCE_DIR}/scenarios/best-extrapolate.textproto" 2
   "best-extrapolate.textproto: controller.stale_policy: must be STALE_DROP")

@@ -10,6 +10,8 @@
 #include "platoon/analyzer/case_file.hpp"
 #include "platoon/analyzer/emulator_validation.hpp"
 #include "platoon/analyzer/run_analysis.hpp"
+#include "platoon/core/link_model.hpp"
+#include "platoon/core/rng.hpp"
 #include "platoon/core/scenario.hpp"
 
 namespace platoon::analyzer {
@@ -118,6 +120,125 @@ TEST(EstimateTpm, EstimatedProfileLoadsBackIntoTheEmulatorFormat) {
   EXPECT_NE(loaded.provenance.find("estimated by `analyzer estimate-tpm` from links.csv"),
             std::string::npos);
   fs::remove(file);
+}
+
+TEST(EstimateTpm, OverflowTablesKeepTheLongGapsAsAStateWithTheirMeanLength) {
+  using O = core::LinkOutcome;
+  std::vector<core::LinkRow> rows;
+  // Deliveries at 0, 1, 13, 15, 30, 31: gaps 1, 12, 2, 15, 1.
+  for (std::uint32_t k = 0; k <= 31; ++k) {
+    const bool delivered = k == 0 || k == 1 || k == 13 || k == 15 || k == 30 || k == 31;
+    rows.push_back(
+        {k, 1, 3, k, delivered ? O::Delivered : O::Erased, core::LossReason::None, 0, 100.0});
+  }
+  // Truncated, as in the paper: every pair has a gap above 10 steps.
+  const TpmEstimate truncated = estimate_tpm(rows, {});
+  EXPECT_EQ(truncated.links.at(0).counts.pairs(), 0u);
+  EXPECT_EQ(truncated.links[0].counts.omitted_pairs(), 4u);
+  EXPECT_THROW(estimated_profile(truncated, "x", "links.csv"), core::ConfigError);
+
+  TpmEstimateOptions options;
+  options.gaps = core::IpgGaps::Overflow;
+  const TpmEstimate e = estimate_tpm(rows, options);
+  const core::IpgCounts& c = e.links.at(0).counts;
+  EXPECT_EQ(c.overflow_gaps(), 2u);               // 12 and 15 follow a counted gap
+  EXPECT_DOUBLE_EQ(c.overflow_mean_gap(), 13.5);  // their mean length
+  EXPECT_DOUBLE_EQ(c.delivery_ratio(core::IpgGaps::Overflow), 4.0 / 30.0);  // 12, 2, 15, 1
+  const Eigen::MatrixXd p = c.tpm(core::IpgGaps::Overflow);
+  ASSERT_EQ(p.rows(), 11);
+  EXPECT_DOUBLE_EQ(p(0, 10), 1.0);  // 1 -> 12
+  EXPECT_DOUBLE_EQ(p(1, 10), 1.0);  // 2 -> 15
+  EXPECT_DOUBLE_EQ(p(10, 1), 0.5);  // 12 -> 2
+  EXPECT_DOUBLE_EQ(p(10, 0), 0.5);  // 15 -> 1
+  const nlohmann::ordered_json link = estimate_report(e)["links"][0];
+  EXPECT_EQ(link["pairs"], 4);
+  EXPECT_EQ(link["omitted_pairs_over_1000ms"], 0);
+  EXPECT_EQ(link["overflow_mean_gap_steps"], 13.5);
+  EXPECT_EQ(link["tpm"].size(), 11u);
+  EXPECT_EQ(estimate_report(e)["gaps"], "overflow");
+
+  const core::IpgProfile profile = estimated_profile(e, "est", "links.csv");
+  EXPECT_EQ(profile.gaps, core::IpgGaps::Overflow);
+  ASSERT_EQ(profile.tables.size(), 1u);
+  EXPECT_EQ(profile.tables[0].overflow_mean_gap, 13.5);
+  EXPECT_NE(profile.provenance.find("4 gap pairs, 4 of them with a gap above 1000 ms"),
+            std::string::npos)
+      << profile.provenance;
+}
+
+TEST(EstimateTpm, AnOverflowBinWithoutALongGapGetsTheShortestAndSaysSo) {
+  const Eigen::MatrixXd p = known_tpm();  // gaps of 1..10 steps only
+  TpmEstimateOptions options;
+  options.gaps = core::IpgGaps::Overflow;
+  const TpmEstimate e = estimate_tpm(rows_from_gaps(p, 2000, 3, 50.0), options);
+  const core::IpgProfile profile = estimated_profile(e, "est", "links.csv");
+  ASSERT_EQ(profile.tables.size(), 1u);
+  EXPECT_EQ(profile.tables[0].overflow_mean_gap, 11.0);  // the loader's minimum, not a guess
+  EXPECT_NE(profile.provenance.find("no gap above the grid counted"), std::string::npos);
+  EXPECT_NE(profile.provenance.find("rows without data"), std::string::npos)
+      << "the overflow state's own row";
+}
+
+// The round trip a user makes: the emulator's link model driven by a shipped
+// overflow profile, its links.csv rows estimated back with --gaps overflow.
+// The TPM, the overflow state's mean gap and the delivery ratio come back
+// within their sampling error, and the written profile loads as an overflow
+// profile with them.
+TEST(EstimateTpm, RecoversAShippedOverflowProfileFromTheEmulatorsLinkModel) {
+  const core::IpgProfile shipped =
+      core::load_profile(PLATOON_SOURCE_DIR "/profiles/overflow/high-cc.textproto");
+  constexpr double kDistance = 500.0;
+  const core::IpgTable& table = shipped.nearest(kDistance);
+  ASSERT_TRUE(table.overflow());
+  core::IpgMarkovLink link(shipped, core::RandomStream(20261225));
+  std::vector<core::LinkRow> rows;
+  constexpr std::uint32_t kSteps = 3'000'000;
+  rows.reserve(kSteps);
+  for (std::uint32_t k = 0; k < kSteps; ++k) {
+    const bool delivered = link.step(k, kDistance).delivered;
+    rows.push_back({k, 0, 1, k,
+                    delivered ? core::LinkOutcome::Delivered : core::LinkOutcome::Erased,
+                    delivered ? core::LossReason::None : core::LossReason::IpgGap, 0, kDistance});
+  }
+  TpmEstimateOptions options;
+  options.gaps = core::IpgGaps::Overflow;
+  options.bin_m = 100.0;
+  const TpmEstimate e = estimate_tpm(rows, options);
+  const core::IpgCounts& c = e.by_bin.at(kDistance);
+  const int states = table.states();
+  const Eigen::MatrixXd est = c.tpm(core::IpgGaps::Overflow);
+  ASSERT_EQ(est.rows(), states);
+  int rows_checked = 0;
+  for (int g = 0; g < states; ++g) {
+    double row_n = 0;
+    for (int h = 0; h < states; ++h) row_n += static_cast<double>(c.count(g + 1, h + 1));
+    if (row_n < 200) continue;  // a row the chain seldom visits says little
+    ++rows_checked;
+    for (int h = 0; h < states; ++h) {
+      const double sd = std::sqrt(table.tpm(g, h) * (1 - table.tpm(g, h)) / row_n);
+      EXPECT_NEAR(est(g, h), table.tpm(g, h), 5 * sd + 1e-12)
+          << "row " << g + 1 << " col " << h + 1;
+    }
+  }
+  EXPECT_GE(rows_checked, states / 2) << "the test must cover most of the TPM";
+  // Overflow gaps: grid + 1 + a geometric number of steps, q = 1 / (mean - grid).
+  ASSERT_GT(c.overflow_gaps(), 1000u);
+  const double q = 1.0 / (table.overflow_mean_gap - table.grid());
+  EXPECT_NEAR(c.overflow_mean_gap(), table.overflow_mean_gap,
+              5.0 * std::sqrt((1.0 - q) / (q * q) / static_cast<double>(c.overflow_gaps())));
+  EXPECT_NEAR(c.delivery_ratio(core::IpgGaps::Overflow), table.delivery_ratio(),
+              0.02 * table.delivery_ratio());
+
+  const core::IpgProfile profile = estimated_profile(e, "est", "links.csv");
+  const fs::path file = fs::temp_directory_path() / "estimated-overflow-profile.textproto";
+  std::ofstream(file) << core::loss_profile_text(profile);
+  const core::IpgProfile loaded = core::load_profile(file);
+  fs::remove(file);
+  EXPECT_EQ(loaded.gaps, core::IpgGaps::Overflow);
+  ASSERT_EQ(loaded.tables.size(), 1u);
+  EXPECT_NEAR(loaded.tables[0].overflow_mean_gap, c.overflow_mean_gap(), 1e-9);
+  EXPECT_NEAR(loaded.tables[0].delivery_ratio(), table.delivery_ratio(),
+              0.02 * table.delivery_ratio());
 }
 
 TEST(EstimateTpm, NoPairAtAllIsAnErrorNotAnInventedTable) {

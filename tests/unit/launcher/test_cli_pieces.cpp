@@ -1,7 +1,9 @@
 // Pieces of the platoon CLI that need no running platoon: target parsing of
 // `platoon inject` and the profile browser.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "platoon/core/channel_config.hpp"
 #include "platoon/launcher/inject.hpp"
 #include "platoon/launcher/profiles_browser.hpp"
 
@@ -36,8 +38,28 @@ TEST(ProfilesBrowser, ListsTheLibraryAndShowsATable) {
   EXPECT_NE(shown.find("distance 175 m"), std::string::npos) << "nearest table" << shown;
   EXPECT_EQ(shown.find("distance 200 m"), std::string::npos);
   EXPECT_NE(shown.find("stationary"), std::string::npos);
+  EXPECT_EQ(shown.find("overflow state"), std::string::npos) << "a truncated table has none";
   EXPECT_THROW(show_profile(PLATOON_SOURCE_DIR "/profiles/nope.textproto", std::nullopt),
                core::ConfigError);
+}
+
+// An overflow table's last state is a gap longer than the grid: its mean
+// length is part of the table (without it the chain's delivery ratio is
+// unknown), so it is shown, and the simulated rate it reproduces beside the
+// chain's.
+TEST(ProfilesBrowser, ShowsTheOverflowStatesMeanGap) {
+  const char* file = PLATOON_SOURCE_DIR "/profiles/overflow/high-cc.textproto";
+  const core::IpgProfile profile = core::load_profile(file);
+  const core::IpgTable& table = profile.nearest(500.0);
+  ASSERT_TRUE(table.overflow());
+  const std::string shown = show_profile(file, 500.0);
+  EXPECT_NE(shown.find(fmt::format("overflow state: mean gap {:g} steps ({:g} ms)",
+                                   table.overflow_mean_gap, table.overflow_mean_gap * 100.0)),
+            std::string::npos)
+      << shown;
+  EXPECT_NE(shown.find(fmt::format("(simulated {:.4f})", table.simulated_pdr)), std::string::npos)
+      << shown;
+  EXPECT_NE(shown.find(fmt::format(">{:g}", 10 * 100.0)), std::string::npos) << shown;
 }
 
 }  // namespace

@@ -20,6 +20,10 @@ struct TpmEstimateOptions {
   std::optional<std::uint32_t> profile_id;  // only rows recorded under this profile
   double bin_m = 25.0;                      // distance bins of the pooled tables
   double step_ms = 100.0;                   // the run's step: the grid is 1000 ms of them
+  // Truncated: gaps above the grid omitted (the paper's tables). Overflow:
+  // one more state for them, with their mean length (what the emulator's
+  // overflow profiles are).
+  core::IpgGaps gaps = core::IpgGaps::Truncated;
 };
 
 // One directed link's gaps. A gap is the number of steps between two
@@ -39,18 +43,24 @@ struct TpmEstimate {
   std::set<std::uint32_t> profile_ids;       // seen in the rows (before filtering)
   std::uint64_t rows_used = 0;
   double step_ms = 100.0;
+  core::IpgGaps gaps = core::IpgGaps::Truncated;  // of the tables made from the counts
 };
 
 TpmEstimate estimate_tpm(const std::vector<core::LinkRow>& rows, const TpmEstimateOptions& options);
 
 // Pooled tables as a loss profile the emulator loads; bins without any pair
 // are left out (not invented), rows without data are filled as
-// core::IpgCounts::tpm() says and named in the provenance.
+// core::IpgCounts::tpm() says and named in the provenance. Overflow tables
+// take the mean length of the gaps above the grid that the bin counted; a
+// bin that counted none gets the shortest such gap (grid + 1 steps, the
+// loader's minimum, for a state the chain then reaches only through filled
+// rows), and the provenance says so.
 core::IpgProfile estimated_profile(const TpmEstimate& estimate, const std::string& name,
                                    const std::string& source);
 
 // JSON: per link and per bin, pairs, omitted pairs, rows without data,
-// delivery ratio, TPM.
+// delivery ratio, TPM (with the overflow state and the mean length of its
+// gaps when the estimate's tables have one).
 nlohmann::ordered_json estimate_report(const TpmEstimate& estimate);
 
 // `analyzer metrics DIR`: the paper's Section V metrics from DIR/states.csv,

@@ -44,12 +44,20 @@ class IpgCounts {
   // says about it), and rows_without_data() names it. Throws
   // std::logic_error when there are no pairs at all.
   Eigen::MatrixXd tpm(IpgGaps gaps = IpgGaps::Truncated) const;
-  // Delivered / sent per step implied by the gaps on the grid: 1 / mean gap.
-  double delivery_ratio() const;
+  // Delivered / sent per step implied by the counted gaps, 1 / mean gap: of
+  // the gaps on the grid (truncated), or of every gap, those above the grid
+  // at their measured length (overflow). 0 without any gap.
+  double delivery_ratio(IpgGaps gaps = IpgGaps::Truncated) const;
+  // The gaps above the grid that follow a counted gap (the overflow column
+  // of the counts): how many, and their mean length in steps (0 without
+  // any), which an overflow table needs beside its TPM.
+  std::uint64_t overflow_gaps() const { return overflow_gaps_; }
+  double overflow_mean_gap() const;
 
  private:
   Eigen::Matrix<std::uint64_t, Eigen::Dynamic, Eigen::Dynamic> counts_;  // grid + 1 square
   int grid_;
+  std::uint64_t overflow_gaps_ = 0, overflow_steps_ = 0;
 };
 
 // Rounds to 12 significant digits (so files do not carry build-dependent last
