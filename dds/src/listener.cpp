@@ -29,4 +29,9 @@ Listener& Listener::on_data_available(dds_on_data_available_fn callback) {
   return *this;
 }
 
+Listener& Listener::on_subscription_matched(dds_on_subscription_matched_fn callback) {
+  dds_lset_subscription_matched(listener_, callback);
+  return *this;
+}
+
 }  // namespace platoon::dds

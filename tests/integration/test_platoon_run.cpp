@@ -334,11 +334,13 @@ TEST(PlatoonRun, RealtimeClockPacesTheRunAndAccountsForEveryBsm) {
                                               s["erased"].get<std::uint64_t>() +
                                               s["unmodeled_loss"].get<std::uint64_t>());
   // A finished agent's teardown gives way to the agents still running (it
-  // needs no privilege).
+  // needs no privilege), and waits until the emulator, which leaves once
+  // every agent has acknowledged its last frame, has left.
   for (unsigned i = 0; i < s["vehicles"].get<unsigned>(); ++i) {
     const std::string agent_log =
         read_file(dir.path() / "out" / "logs" / ("vehicle-agent-" + std::to_string(i) + ".log"));
-    EXPECT_NE(agent_log.find("; teardown at nice 19"), std::string::npos) << agent_log;
+    EXPECT_NE(agent_log.find("; teardown at nice 19, after the emulator left ("), std::string::npos)
+        << agent_log;
   }
   // The clock's thread is served first (SCHED_FIFO) where the privilege is,
   // and the emulator says why not where it is not.

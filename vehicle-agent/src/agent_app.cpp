@@ -35,6 +35,11 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+// How long a finished realtime agent waits for the emulator to leave
+// (Session::may_finish). The emulator leaves 0.03-0.35 s after the last tick
+// at N = 100.
+constexpr auto kEmulatorLeaveWait = std::chrono::seconds(1);
+
 // The DDS endpoints of one agent.
 struct Endpoints {
   Endpoints(const AgentOptions& options, const std::string& xml)
@@ -324,16 +329,21 @@ class AgentApp::Session {
     lock.unlock();
     wire::Listener listener(this);
     listener.on_data_available(&Session::on_frames);
+    listener.on_subscription_matched(&Session::on_emulator_matched);
     d_.rx_reader.set_listener(&listener);
     lock.lock();
     take_frames();  // what came before the listener, which is called for new data only
     std::optional<int> rc;
-    while (!done() && !rc) {
-      resend_to_a_new_emulator();
-      if ((rc = check_alive())) break;
-      if (step_on_own_clock_if_due()) continue;
-      if ((rc = check_frame_timeout())) break;
-      wake_.wait_until(lock, next_watch());
+    while (!rc && !(done() && may_finish())) {
+      if (done()) {
+        if (int sig = process::stop_signal()) rc = process::exit_code_for_signal(sig);
+      } else {
+        resend_to_a_new_emulator();
+        if ((rc = check_alive())) break;
+        if (step_on_own_clock_if_due()) continue;
+        rc = check_frame_timeout();
+      }
+      if (!rc) wake_.wait_until(lock, next_watch());
     }
     listening_ = false;
     lock.unlock();
@@ -346,14 +356,56 @@ class AgentApp::Session {
     const std::lock_guard lock(session.mutex_);
     if (!session.listening_) return;
     session.take_frames();
-    if (session.done()) session.wake_.notify_one();
+    if (!session.done()) return;
+    if (!session.finished_at_) session.finished_at_ = Clock::now();
+    if (!session.realtime_) session.wake_.notify_one();  // realtime: may_finish()
   }
 
-  // When the watch looks again: the next own-clock step (realtime), or in
-  // 100 ms (the stop signal, the HIL feedback, a new emulator).
+  // The emulator leaving ends a realtime run's wait (may_finish).
+  static void on_emulator_matched(dds_entity_t /*reader*/,
+                                  const dds_subscription_matched_status_t status, void* arg) {
+    Session& session = *static_cast<Session*>(arg);
+    if (status.current_count > 0) return;
+    const std::lock_guard lock(session.mutex_);
+    if (session.listening_ && session.done()) session.wake_.notify_one();
+  }
+
+  // Realtime: the last step done, this thread waits until the emulator has
+  // left before it does anything else. What an agent does once it has
+  // finished -- this thread's wake-up, the final acknowledgements, the
+  // teardown with its disposes to every peer (each peer's work on them and
+  // the kernel's loopback delivery of them, which no nice value slows) -- is
+  // work on the cores where the last frames of the agents still running are
+  // on their way. At N = 100 on two cores the last frame reached the agents
+  // 9-10 ms after the tick in the median and up to 27-30 ms, against 4 ms
+  // and 12-14 ms for the frame before (perf sched of load.sh), and in 1 try
+  // of 10 more than half a step later: those agents stepped on their own
+  // clock. The emulator leaves once every agent has acknowledged its last
+  // frame, so then nobody waits for the cores any more. Not when the run
+  // ended on the own clock (the emulator is gone or hung), nor in lockstep
+  // (no clock to miss); at most kEmulatorLeaveWait (an emulator that waits
+  // for a dead peer's acknowledgements). `end_wait_` says what it was.
+  bool may_finish() {
+    if (!realtime_ || clock_.on_own_clock()) return true;
+    if (!finished_at_) finished_at_ = Clock::now();  // the last step ran on this thread
+    const auto waited = Clock::now() - *finished_at_;
+    const auto ms = std::chrono::duration_cast<std::chrono::milliseconds>(waited).count();
+    if (d_.rx_reader.matched() == 0) {
+      end_wait_ = fmt::format(", after the emulator left ({} ms)", ms);
+      return true;
+    }
+    if (waited < kEmulatorLeaveWait) return false;
+    end_wait_ = fmt::format(", the emulator still there after {} ms", ms);
+    return true;
+  }
+
+  // When the watch looks again: the next own-clock step (realtime, until the
+  // last step), or in 100 ms (the stop signal, the HIL feedback, a new
+  // emulator, the emulator's leaving if its callback was missed).
   Clock::time_point next_watch() const {
     auto until = Clock::now() + std::chrono::milliseconds(100);
-    if (const auto due = clock_.next_due(); realtime_ && due) until = std::min(until, *due);
+    if (const auto due = clock_.next_due(); realtime_ && !done() && due)
+      until = std::min(until, *due);
     return until;
   }
 
@@ -448,20 +500,19 @@ class AgentApp::Session {
     }
     spdlog::info(
         "vehicle {}: finished: own-clock steps {} late frames {} write errors {}; rejected "
-        "frames: {}; {}",
-        id_, own_clock_steps_, late_frames_, write_errors_, rejected_.to_string(), teardown);
+        "frames: {}; {}{}",
+        id_, own_clock_steps_, late_frames_, write_errors_, rejected_.to_string(), teardown,
+        end_wait_);
     return write_errors_ == 0 && !unacknowledged ? exit_code(ExitCode::Ok)
                                                  : exit_code(ExitCode::WriteFailed);
   }
 
   // The agents do not finish at once, and a finished agent's participant
   // deletion (dispose messages to every peer, which each peer processes) is
-  // work on the same cores. At N = 100 on the realtime clock the last step's
-  // frame of an agent still running waited more than half a step behind the
-  // teardown of the 99 that had finished, and it stepped on its own clock
-  // (bench/faults/load.sh, 1 try in 10). The lowest priority there is lets
-  // the running ones go first; it needs no privilege. Returns what the log
-  // says of it.
+  // work on the same cores as the steps of those still running (lockstep;
+  // on the realtime clock an agent waits for the emulator to leave first,
+  // may_finish). The lowest priority there is lets the running ones go
+  // first; it needs no privilege. Returns what the log says of it.
   std::string give_way_to_running_agents() const {
     if (const int error = process::set_nice_of_every_thread(getpid(), process::kFinishedNice))
       return fmt::format("teardown at its own priority ({})", std::strerror(error));
@@ -485,8 +536,10 @@ class AgentApp::Session {
   core::RejectionCounters rejected_;
   // Between the listener (Cyclone's receive thread) and this thread's watch.
   std::mutex mutex_;
-  std::condition_variable wake_;  // the last step is done
+  std::condition_variable wake_;  // the last step is done (lockstep), the emulator left (realtime)
   bool listening_ = false;        // the listener steps; false: it takes nothing
+  std::optional<Clock::time_point> finished_at_;  // the last step
+  std::string end_wait_;                          // may_finish(), for the log
 };
 
 AgentApp::AgentApp(AgentOptions options)

@@ -18,6 +18,9 @@ class Listener {
   Listener& operator=(const Listener&) = delete;
 
   Listener& on_data_available(dds_on_data_available_fn callback);
+  // A writer matched or went away (a reader's status; Cyclone calls it from
+  // its discovery thread).
+  Listener& on_subscription_matched(dds_on_subscription_matched_fn callback);
   const dds_listener_t* get() const { return listener_; }
 
  private:
