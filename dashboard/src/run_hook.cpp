@@ -5,7 +5,9 @@
 #include <chrono>
 #include <fstream>
 #include <iostream>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "platoon/dashboard/dashboard.hpp"
 
@@ -30,13 +32,22 @@ dashboard_starter(int port, std::filesystem::path platoon_binary,
     std::filesystem::create_directories(logs);
     const std::filesystem::path log = logs / "dashboard.log";
     std::filesystem::remove(log);
-    launcher::ChildProcess child(
-        "dashboard",
-        {platoon_binary.string(), "dashboard", "--domain", std::to_string(run.domain_id),
-         "--dds-config", run.dds_config_file.string(), "--scenario",
-         std::filesystem::absolute(run.scenario_file).string(), "--port", std::to_string(port),
-         "--profiles", std::filesystem::absolute(profiles_dir).string()},
-        log);
+    std::vector<std::string> argv = {platoon_binary.string(),
+                                     "dashboard",
+                                     "--domain",
+                                     std::to_string(run.domain_id),
+                                     "--dds-config",
+                                     run.dds_config_file.string(),
+                                     "--scenario",
+                                     std::filesystem::absolute(run.scenario_file).string(),
+                                     "--port",
+                                     std::to_string(port),
+                                     "--profiles",
+                                     std::filesystem::absolute(profiles_dir).string()};
+    // A secure run: the dashboard joins as its own identity ("dashboard").
+    if (!run.secure_dir.empty())
+      argv.insert(argv.end(), {"--secure", std::filesystem::absolute(run.secure_dir).string()});
+    launcher::ChildProcess child("dashboard", argv, log);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     while (std::chrono::steady_clock::now() < deadline) {
       if (const auto url = url_line(log)) {

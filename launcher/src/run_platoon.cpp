@@ -467,10 +467,6 @@ int run_platoon(const RunOptions& options, const ChildBinaries& binaries) {
   const std::string& xml = dds_config.recorder_xml;
   const std::filesystem::path& dds_config_file = dds_config.observer;
 
-  if (options.start_observer && !options.secure_dir.empty())
-    throw core::ConfigError("command line", "--dashboard",
-                            "does not run with --secure yet (the dashboard would need an "
-                            "identity that reads every topic and writes ProfileCommand)");
   // A secure run checks every identity before it starts anything: a broken
   // PKI is bad input (exit 2) naming the file, not a child dying at start-up.
   std::string recorder_xml = xml;
@@ -479,6 +475,8 @@ int run_platoon(const RunOptions& options, const ChildBinaries& binaries) {
     dds::check_identity({options.secure_dir, "emulator"});  // every shard's identity
     for (unsigned i = 0; i < scenario.vehicles; ++i)
       dds::check_identity({options.secure_dir, agent_name(i)});
+    // `--dashboard`: it reads every topic and may inject (scripts/make-pki.sh).
+    if (options.start_observer) dds::check_identity({options.secure_dir, "dashboard"});
     recorder_xml = dds::secure_config_xml(xml, {options.secure_dir, "recorder"});
     inject_secure = " --secure " + std::filesystem::absolute(options.secure_dir).string();
   }
@@ -494,9 +492,10 @@ int run_platoon(const RunOptions& options, const ChildBinaries& binaries) {
   }
   // Before the platoon, so that it sees step 0.
   std::optional<ChildProcess> observer =
-      options.start_observer ? options.start_observer({domain_id, dds_config_file,
-                                                       options.scenario_file, options.out_dir})
-                             : std::optional<ChildProcess>{};
+      options.start_observer
+          ? options.start_observer({domain_id, dds_config_file, options.scenario_file,
+                                    options.out_dir, options.secure_dir})
+          : std::optional<ChildProcess>{};
   std::vector<ChildProcess> children =
       start_children(options, binaries, scenario.vehicles, domain_id, dds_config);
   if (scenario.clock == core::Clock::Realtime) raise_priority(children);

@@ -4,8 +4,11 @@ add_executable(security-probe security_probe.cpp)
 target_link_libraries(security-probe PRIVATE platoon::dds platoon::warnings)
 
 add_executable(security_tests test_security.cpp ../integration/process_support.cpp)
+# The dashboard test reads its page's data with cpp-httplib's client.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 target_link_libraries(security_tests PRIVATE platoon::launcher platoon::gateway platoon::dds
-                      GTest::gtest_main platoon::warnings)
+                      PkgConfig::HTTPLIB GTest::gtest_main platoon::warnings)
 target_compile_definitions(security_tests PRIVATE
   PLATOON_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   PLATOON_BIN_DIR="$<TARGET_FILE_DIR:platoon>")

@@ -1,6 +1,6 @@
 // DDS Security with real processes on real Cyclone DDS (the Debian security
 // plugins) on loopback, with a throwaway PKI from scripts/make-pki.sh
-// (domains 180-186 are this file's):
+// (domains 180-187 are this file's):
 //  - a secure lockstep run gives the very traces of the plain run;
 //  - a plain participant on the domain of a secure run receives nothing,
 //    while an authenticated monitor receives everything;
@@ -8,17 +8,22 @@
 //    identity: a plain participant's never arrive, another agent's are
 //    refused and counted, an identity without the permission cannot even
 //    create the writer;
+//  - `platoon run --dashboard` on a secure run: the dashboard joins as its
+//    own identity and shows the run; without that identity the run fails at
+//    setup;
 //  - a broken PKI fails at setup, exit 2, naming the file.
 // The gateway runs in this process (GatewayApp over a recording bus: the
 // machines have no SocketCAN, docs/can.md) with its own secure participant;
 // everybody else is a process of its own.
 #include <gtest/gtest.h>
 #include <sys/eventfd.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <regex>
 #include <thread>
 
@@ -29,6 +34,8 @@
 #include "platoon/dds/security.hpp"
 #include "platoon/gateway/gateway_app.hpp"
 #include "platoon/launcher/child_process.hpp"
+// Last: cpp-httplib pulls in <resolv.h>, whose _res macro breaks Eigen.
+#include <httplib.h>
 
 namespace platoon::test {
 namespace {
@@ -193,6 +200,45 @@ TEST(SecureRun, APlainParticipantOnItsDomainReceivesNothing) {
   for (const auto& [topic, n] : monitor.stop()) EXPECT_GT(n, 0u) << topic;
 }
 
+// `platoon run --dashboard 0 --secure PKI`: the dashboard is one more
+// participant of the secure domain, as the PKI's "dashboard" identity (read
+// every topic, write ProfileCommand). Its page's data comes over that domain:
+// the snapshot the page polls follows the run's steps.
+TEST(SecureRun, TheDashboardJoinsAsItsOwnIdentityAndShowsTheRun) {
+  TempDir dir("secure-dashboard");
+  const fs::path best = realtime_best(dir.path(), 6);
+  const fs::path log = dir.path() / "platoon.log";
+  launcher::ChildProcess run(
+      "platoon",
+      {(kBinDir / "platoon").string(), "run", best.string(), "--out", (dir.path() / "out").string(),
+       "--domain", "187", "--secure", pki().string(), "--dashboard", "0"},
+      log);
+  std::smatch url;
+  const std::regex url_line(R"(dashboard: http://127\.0\.0\.1:(\d+)/#token=)");
+  std::string text;
+  ASSERT_TRUE(eventually([&] {
+    text = read_file(log);
+    return std::regex_search(text, url, url_line);
+  })) << text;
+  httplib::Client client("127.0.0.1", std::stoi(url[1]));
+  std::uint64_t newest = 0;
+  const bool follows = eventually([&] {
+    const auto res = client.Get("/api/snapshot");
+    if (!res || res->status != 200) return false;
+    const auto status = nlohmann::json::parse(res->body)["status"];
+    if (!status["newest_step"].is_number()) return false;
+    newest = status["newest_step"].get<std::uint64_t>();
+    return newest >= 10;
+  });
+  EXPECT_TRUE(follows) << "newest step on the page " << newest;
+  ASSERT_TRUE(eventually([&] { return run.poll().has_value(); }, 60s)) << read_file(log);
+  EXPECT_EQ(WEXITSTATUS(*run.poll()), 0) << read_file(log);
+  const std::string dashboard_log = read_file(dir.path() / "out" / "logs" / "dashboard.log");
+  EXPECT_NE(dashboard_log.find("DDS Security on: identity dashboard of " + pki().string()),
+            std::string::npos)
+      << dashboard_log;
+}
+
 // The gateway's bus: every frame written, nothing to read.
 class RecordingBus final : public can::CanBus {
  public:
@@ -350,6 +396,18 @@ TEST(SecureSetup, ABrokenPkiFailsAtSetupNamingTheFile) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find(unsigned_permissions.string()), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir.path() / "out" / "logs")) << "children were started";
+
+  // --dashboard needs the dashboard's identity too, checked before anything
+  // starts.
+  const fs::path no_dashboard = dir.path() / "pki-without-dashboard";
+  fs::copy(pki(), no_dashboard, fs::copy_options::recursive);
+  const fs::path dashboard_cert = no_dashboard / "identities" / "dashboard" / "cert.pem";
+  fs::remove(dashboard_cert);
+  const CommandResult d = run_best(dir.path() / "out-dashboard", 186,
+                                   {"--secure", no_dashboard.string(), "--dashboard", "0"});
+  EXPECT_EQ(d.exit_code, 2) << d.output;
+  EXPECT_NE(d.output.find(dashboard_cert.string()), std::string::npos) << d.output;
+  EXPECT_FALSE(fs::exists(dir.path() / "out-dashboard" / "logs")) << "children were started";
 }
 
 }  // namespace

@@ -26,6 +26,9 @@ struct ObserverContext {
   std::filesystem::path dds_config_file;
   std::filesystem::path scenario_file;
   std::filesystem::path out_dir;
+  // The run's PKI (RunOptions::secure_dir): the observer joins as its own
+  // identity of it. Empty: plain DDS.
+  std::filesystem::path secure_dir;
 };
 // Starts an observer (e.g. the dashboard) before the platoon; it is stopped
 // after it. nullopt: it could not start (the starter said why).
