@@ -40,7 +40,7 @@ std::string format_table(const core::IpgTable& table, double step_ms) {
     out += fmt::format(" {:>6}", gap_label(table, g, step_ms));
   out += "\n";
   for (int r = 0; r < table.states(); ++r) {
-    out += fmt::format("    {:>4} ms   ", gap_label(table, r, step_ms));
+    out += fmt::format("    {:>5} ms  ", gap_label(table, r, step_ms));
     for (int c = 0; c < table.states(); ++c) out += fmt::format(" {:6.4f}", table.tpm(r, c));
     out += "\n";
   }
