@@ -162,7 +162,8 @@ core::IpgProfile estimated_profile(const TpmEstimate& estimate, const std::strin
         "; rows without data, filled with the table's next-gap law (not measured):" + filled;
   if (!unreached.empty())
     profile.provenance +=
-        "; no gap above the grid counted, the overflow state's mean gap set to its shortest "
+        std::string(filled.empty() ? ";" : "") +
+        " no gap above the grid counted, the overflow state's mean gap set to its shortest "
         "(not measured):" +
         unreached;
   return profile;

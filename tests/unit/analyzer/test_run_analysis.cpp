@@ -177,6 +177,15 @@ TEST(EstimateTpm, AnOverflowBinWithoutALongGapGetsTheShortestAndSaysSo) {
   EXPECT_NE(profile.provenance.find("no gap above the grid counted"), std::string::npos);
   EXPECT_NE(profile.provenance.find("rows without data"), std::string::npos)
       << "the overflow state's own row";
+  EXPECT_EQ(profile.provenance.find(";;"), std::string::npos) << profile.provenance;
+  // A state the data never reached still makes a profile the emulator loads.
+  const fs::path file = fs::temp_directory_path() / "estimated-unreached-overflow.textproto";
+  std::ofstream(file) << core::loss_profile_text(profile);
+  const core::IpgProfile loaded = core::load_profile(file);
+  fs::remove(file);
+  EXPECT_EQ(loaded.gaps, core::IpgGaps::Overflow);
+  EXPECT_EQ(loaded.tables.at(0).overflow_mean_gap, 11.0);
+  EXPECT_NEAR(loaded.tables[0].stationary(10), 0.0, 1e-12) << "the overflow state is never visited";
 }
 
 // The round trip a user makes: the emulator's link model driven by a shipped
